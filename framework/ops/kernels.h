@@ -1,0 +1,74 @@
+// Elementwise kernel helpers shared by the op families: map one, two or three (broadcast) tensors of the
+// same floating dtype into a fresh contiguous tensor. Ops call these inside dispatch_float.
+#pragma once
+#include "framework/core/iter.h"
+#include "framework/core/tensor.h"
+
+namespace hf::kernels {
+
+template <typename T>
+inline const T* base_ptr(const Tensor& t) {
+  return static_cast<const T*>(t.storage()->data()) + t.offset();
+}
+
+// out[i] = f(x[i])
+template <typename T, typename F>
+Tensor map1(const Tensor& x, F f) {
+  Tensor out = Tensor::empty(x.shape(), x.dtype());
+  T* o = out.data<T>();
+  const T* a = base_ptr<T>(x);
+  for_each_run<2>(x.shape(), {out.strides(), x.strides()}, [&](const Offsets<2>& off, int64_t n, const Offsets<2>& s) {
+    T* po = o + off[0];
+    const T* pa = a + off[1];
+    if (s[1] == 1) {
+      for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i]);
+    } else {
+      for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i * s[1]]);
+    }
+  });
+  return out;
+}
+
+// out[i] = f(x[i], y[i]) over the broadcast shape.
+template <typename T, typename F>
+Tensor map2(const Tensor& x, const Tensor& y, const Shape& shape, F f) {
+  Tensor out = Tensor::empty(shape, x.dtype());
+  T* o = out.data<T>();
+  const T* a = base_ptr<T>(x);
+  const T* b = base_ptr<T>(y);
+  Shape sa = broadcast_strides(x.shape(), x.strides(), shape);
+  Shape sb = broadcast_strides(y.shape(), y.strides(), shape);
+  for_each_run<3>(shape, {out.strides(), sa, sb}, [&](const Offsets<3>& off, int64_t n, const Offsets<3>& s) {
+    T* po = o + off[0];
+    const T* pa = a + off[1];
+    const T* pb = b + off[2];
+    if (s[1] == 1 && s[2] == 1) {
+      for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i], pb[i]);
+    } else if (s[1] == 1 && s[2] == 0) {
+      const T vb = *pb;
+      for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i], vb);
+    } else {
+      for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i * s[1]], pb[i * s[2]]);
+    }
+  });
+  return out;
+}
+
+// out[i] = f(x[i], y[i], z[i]) over the broadcast shape; z may have any dtype Z (a mask, for one).
+template <typename T, typename Z, typename F>
+Tensor map3(const Tensor& x, const Tensor& y, const Tensor& z, const Shape& shape, DType out_dtype, F f) {
+  Tensor out = Tensor::empty(shape, out_dtype);
+  T* o = out.data<T>();
+  const T* a = base_ptr<T>(x);
+  const T* b = base_ptr<T>(y);
+  const Z* c = base_ptr<Z>(z);
+  Shape sa = broadcast_strides(x.shape(), x.strides(), shape);
+  Shape sb = broadcast_strides(y.shape(), y.strides(), shape);
+  Shape sc = broadcast_strides(z.shape(), z.strides(), shape);
+  for_each_run<4>(shape, {out.strides(), sa, sb, sc}, [&](const Offsets<4>& off, int64_t n, const Offsets<4>& s) {
+    for (int64_t i = 0; i < n; ++i) o[off[0] + i] = f(a[off[1] + i * s[1]], b[off[2] + i * s[2]], c[off[3] + i * s[3]]);
+  });
+  return out;
+}
+
+}  // namespace hf::kernels

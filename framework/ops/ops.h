@@ -1,0 +1,10 @@
+// Every op family of the engine, for code that uses many of them.
+#pragma once
+#include "framework/autograd/engine.h"
+#include "framework/autograd/grad_mode.h"
+#include "framework/ops/arith.h"
+#include "framework/ops/broadcast.h"
+#include "framework/ops/reduce.h"
+#include "framework/ops/shape.h"
+#include "framework/ops/matmul.h"
+#include "framework/core/rng.h"

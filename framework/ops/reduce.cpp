@@ -1,0 +1,116 @@
+#include "framework/ops/reduce.h"
+
+#include <algorithm>
+
+#include "framework/autograd/node.h"
+#include "framework/core/threads.h"
+#include "framework/ops/arith.h"
+#include "framework/ops/broadcast.h"
+#include "framework/ops/kernels.h"
+#include "framework/ops/shape.h"
+
+namespace hf {
+
+std::vector<int64_t> normalize_axes(const std::vector<int64_t>& axes, int64_t ndim, const char* op) {
+  std::vector<int64_t> out;
+  if (axes.empty()) {
+    for (int64_t i = 0; i < ndim; ++i) out.push_back(i);
+    return out;
+  }
+  for (int64_t a : axes) {
+    HF_CHECK(ndim > 0, op, ": axis ", a, " given for a 0-d tensor");
+    out.push_back(wrap_axis(a, ndim, op));
+  }
+  std::sort(out.begin(), out.end());
+  HF_CHECK(std::adjacent_find(out.begin(), out.end()) == out.end(), op, ": an axis is repeated");
+  return out;
+}
+
+Shape reduced_shape(const Shape& shape, const std::vector<int64_t>& axes, bool keepdim) {
+  Shape out;
+  for (size_t i = 0; i < shape.size(); ++i) {
+    bool reduced = std::find(axes.begin(), axes.end(), static_cast<int64_t>(i)) != axes.end();
+    if (!reduced) out.push_back(shape[i]);
+    else if (keepdim) out.push_back(1);
+  }
+  return out;
+}
+
+namespace {
+
+// Sums rows of a contiguous [K, R] block: blocks of kBlock summed in order, in the accumulator type, so
+// the result is the same whichever way the work is split across threads.
+template <typename T>
+void sum_rows(const T* in, T* out, int64_t K, int64_t R) {
+  using Acc = double;
+  constexpr int64_t kBlock = 4096;
+  const int64_t nb = (R + kBlock - 1) / kBlock;
+  auto block_sum = [&](int64_t k, int64_t b) {
+    const T* p = in + k * R + b * kBlock;
+    const int64_t n = std::min(kBlock, R - b * kBlock);
+    Acc s = 0;
+    for (int64_t i = 0; i < n; ++i) s += p[i];
+    return s;
+  };
+  if (K >= num_threads() || nb <= 1) {
+    parallel_for(K, [&](int64_t k) {
+      Acc s = 0;
+      for (int64_t b = 0; b < nb; ++b) s += block_sum(k, b);
+      out[k] = static_cast<T>(s);
+    }, K * R >= (1 << 15));
+  } else {
+    std::vector<Acc> partial(static_cast<size_t>(K * nb));
+    parallel_for(K * nb, [&](int64_t u) { partial[u] = block_sum(u / nb, u % nb); });
+    for (int64_t k = 0; k < K; ++k) {
+      Acc s = 0;
+      for (int64_t b = 0; b < nb; ++b) s += partial[k * nb + b];
+      out[k] = static_cast<T>(s);
+    }
+  }
+}
+
+}  // namespace
+
+Tensor sum(const Tensor& x, const std::vector<int64_t>& axes_in, bool keepdim) {
+  std::vector<int64_t> axes = normalize_axes(axes_in, x.dim(), "sum");
+  Shape out_shape = reduced_shape(x.shape(), axes, keepdim);
+  // Reduced axes last, then one contiguous [K, R] block.
+  std::vector<int64_t> perm;
+  for (int64_t i = 0; i < x.dim(); ++i)
+    if (std::find(axes.begin(), axes.end(), i) == axes.end()) perm.push_back(i);
+  for (int64_t a : axes) perm.push_back(a);
+  Tensor block;
+  {
+    GradModeGuard no_grad(false);
+    block = contiguous(permute(x, perm));
+  }
+  const int64_t K = shape_numel(out_shape);
+  const int64_t R = K == 0 ? 0 : x.numel() / std::max<int64_t>(K, 1);
+  Tensor y = Tensor::empty(out_shape, x.dtype());
+  dispatch_float(x.dtype(), "sum", [&]<typename T>() {
+    if (R == 0) {
+      std::fill(y.data<T>(), y.data<T>() + K, T(0));
+      return;
+    }
+    sum_rows<T>(block.data<T>(), y.data<T>(), K, R);
+  });
+  Shape in_shape = x.shape();
+  Shape keep_shape = reduced_shape(in_shape, axes, true);
+  return record("sum", {x}, y, {}, [in_shape, keep_shape](const BackwardContext& c) {
+    return Tensors{expand(reshape(c.grad(), keep_shape), in_shape)};
+  });
+}
+
+Tensor sum(const Tensor& x) { return sum(x, {}, false); }
+
+Tensor mean(const Tensor& x, const std::vector<int64_t>& axes_in, bool keepdim) {
+  std::vector<int64_t> axes = normalize_axes(axes_in, x.dim(), "mean");
+  int64_t n = 1;
+  for (int64_t a : axes) n *= x.shape()[a];
+  HF_CHECK(n > 0, "mean: reducing ", x.describe(), " over an empty axis");
+  return mul(sum(x, axes, keepdim), 1.0 / static_cast<double>(n));
+}
+
+Tensor mean(const Tensor& x) { return mean(x, {}, false); }
+
+}  // namespace hf

@@ -1,0 +1,11 @@
+# One test binary (headforge-tests) holding every *_test.cpp; each GoogleTest case is a CTest test.
+include(GoogleTest)
+file(GLOB_RECURSE HF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+file(GLOB HF_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_executable(headforge-tests ${HF_TEST_SOURCES} ${HF_TEST_SUPPORT})
+target_link_libraries(headforge-tests PRIVATE hf_framework GTest::gtest GTest::gtest_main)
+target_include_directories(headforge-tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(headforge-tests PRIVATE HEADFORGE_SOURCE_ROOT="${HEADFORGE_SOURCE_ROOT}")
+set_target_properties(headforge-tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+gtest_discover_tests(headforge-tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")

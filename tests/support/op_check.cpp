@@ -1,0 +1,47 @@
+#include "tests/support/op_check.h"
+
+#include <cstdlib>
+
+namespace hf::test {
+
+Tensor uniform64(const Shape& shape, uint64_t seed, double lo, double hi, bool requires_grad) {
+  Generator g(seed, 11);
+  Tensor t = Tensor::empty(shape, DType::f64);
+  double* p = t.data<double>();
+  for (int64_t i = 0; i < t.numel(); ++i) p[i] = lo + (hi - lo) * g.uniform();
+  if (requires_grad) t.set_requires_grad(true);
+  return t;
+}
+
+Tensor away_from_zero64(const Shape& shape, uint64_t seed, double margin, double hi) {
+  Generator g(seed, 13);
+  Tensor t = Tensor::empty(shape, DType::f64);
+  double* p = t.data<double>();
+  for (int64_t i = 0; i < t.numel(); ++i) {
+    double mag = margin + (hi - margin) * g.uniform();
+    p[i] = g.uniform() < 0.5 ? -mag : mag;
+  }
+  t.set_requires_grad(true);
+  return t;
+}
+
+void expect_gradients(const std::string& what, const DiffFunction& f, const Tensors& inputs,
+                      const GradcheckOptions& opt) {
+  GradcheckResult first = gradcheck(f, inputs, opt);
+  EXPECT_TRUE(first.ok) << what << " gradient: " << first.message;
+  GradcheckResult second = gradgradcheck(f, inputs, opt);
+  EXPECT_TRUE(second.ok) << what << " second gradient: " << second.message;
+}
+
+std::optional<std::filesystem::path> shared_dir() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("HEADFORGE_SHARED"); env && *env) {
+    if (fs::is_directory(env)) return fs::path(env);
+    return std::nullopt;
+  }
+  fs::path p = fs::path(HEADFORGE_SOURCE_ROOT) / ".." / "shared";
+  if (fs::is_directory(p)) return fs::canonical(p);
+  return std::nullopt;
+}
+
+}  // namespace hf::test

@@ -1,0 +1,35 @@
+// The one harness every op test uses: float64 inputs away from kinks, first- and second-gradient checks
+// against central differences, and the location of ../shared.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "framework/autograd/gradcheck.h"
+#include "framework/core/rng.h"
+#include "framework/core/tensor.h"
+
+namespace hf::test {
+
+// Uniform float64 values in [lo, hi), requiring grad unless told otherwise.
+Tensor uniform64(const Shape& shape, uint64_t seed, double lo = -1.0, double hi = 1.0, bool requires_grad = true);
+// Like uniform64, but |value| >= margin (kinks of abs, relu, clamp... at 0 are avoided).
+Tensor away_from_zero64(const Shape& shape, uint64_t seed, double margin = 0.1, double hi = 1.0);
+
+// gradcheck and gradgradcheck of f at inputs; a failure names `what`.
+void expect_gradients(const std::string& what, const DiffFunction& f, const Tensors& inputs,
+                      const GradcheckOptions& opt = {});
+
+// <source root>/../shared, or $HEADFORGE_SHARED; nullopt when absent.
+std::optional<std::filesystem::path> shared_dir();
+
+}  // namespace hf::test
+
+// Skips the current test with a message when ../shared is not there (a user's fresh clone).
+#define HF_REQUIRE_SHARED(var)                                                                   \
+  auto var##_opt = ::hf::test::shared_dir();                                                     \
+  if (!var##_opt) GTEST_SKIP() << "shared data not found (set HEADFORGE_SHARED or place it at "  \
+                                  "<source root>/../shared)";                                     \
+  const std::filesystem::path var = *var##_opt
