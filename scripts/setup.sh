@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs the Debian packages headforge needs (only those missing), then configures and builds into build/.
+# Idempotent: a second run installs nothing and rebuilds only what changed.
+#   bash scripts/setup.sh [--build-dir DIR] [--sanitize] [--no-build]
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="$root/build"
+build_type=Release
+sanitize=OFF
+do_build=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build-dir) build_dir="$2"; shift 2 ;;
+    --sanitize) sanitize=ON; build_type=RelWithDebInfo; shift ;;
+    --no-build) do_build=0; shift ;;
+    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    *) echo "setup.sh: unknown option $1" >&2; exit 1 ;;
+  esac
+done
+
+# Every package the build, the tests and the benchmarks use.
+packages=(
+  build-essential cmake git pkg-config
+  libeigen3-dev        # tensors' GEMM and sparse products
+  libgtest-dev libgmock-dev googletest
+  libbenchmark-dev     # bench/ (headforge-bench)
+  libcli11-dev         # the headforge CLI
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then missing+=("$p"); fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup.sh: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+[ "$do_build" = 1 ] || exit 0
+jobs="$(nproc 2>/dev/null || echo 2)"
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DHEADFORGE_SANITIZE="$sanitize" >/dev/null
+cmake --build "$build_dir" -j "$jobs"
