@@ -1,0 +1,43 @@
+// Constant sparse matrices (CSR) and their product with dense tensors: graph Laplacians and mesh
+// up/down-sampling matrices. The matrix is data, not a parameter: it never receives a gradient.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "framework/core/tensor.h"
+
+namespace hf {
+
+class SparseMatrix;
+using SparseMatrixPtr = std::shared_ptr<const SparseMatrix>;
+
+// Immutable; the transpose is built with the matrix and shared, so transpose() is free.
+class SparseMatrix {
+ public:
+  // Entries (r[k], c[k], v[k]); duplicates are summed. Throws hf::Error on a bad size or index.
+  static SparseMatrixPtr from_triplets(int64_t rows, int64_t cols, const std::vector<int64_t>& r,
+                                       const std::vector<int64_t>& c, const std::vector<double>& v);
+
+  int64_t rows() const;
+  int64_t cols() const;
+  int64_t nnz() const;  // stored entries after duplicates were summed
+  SparseMatrixPtr transpose() const;
+  Tensor to_dense(DType dtype = DType::f32) const;  // [rows, cols]
+
+  struct Data;  // both orientations in both float types (defined in sparse.cpp)
+  SparseMatrix(std::shared_ptr<const Data> data, bool transposed) : data_(std::move(data)), transposed_(transposed) {}
+  const Data& data() const { return *data_; }
+  bool transposed() const { return transposed_; }
+
+ private:
+  std::shared_ptr<const Data> data_;
+  bool transposed_;
+};
+
+// A x for x of shape [m], [m, f] or [batch, m, f] (A: [n, m]) -> [n], [n, f] or [batch, n, f];
+// float32 or float64. Each output row sums its entries in a fixed order (deterministic).
+// Differentiable in x (gradient A^T g); A is constant.
+Tensor spmm(const SparseMatrixPtr& A, const Tensor& x);
+
+}  // namespace hf

@@ -1,0 +1,151 @@
+#include <gtest/gtest.h>
+
+#include "framework/core/threads.h"
+#include "framework/ops/ops.h"
+#include "framework/ops/sparse.h"
+#include "tests/support/op_check.h"
+
+namespace hf {
+namespace {
+
+template <typename F>
+void expect_error(F&& f, std::initializer_list<const char*> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "expected hf::Error";
+  } catch (const Error& e) {
+    for (const char* p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+// 3x4 with a duplicate at (0, 1) (2 + 3) and an empty row 1.
+SparseMatrixPtr small_matrix() {
+  return SparseMatrix::from_triplets(3, 4, {0, 0, 2, 0, 2, 2}, {1, 3, 0, 1, 2, 3}, {2, -1, 4, 3, 0.5, -2});
+}
+
+// A random n x m matrix with about `per_row` entries per row (some duplicated).
+SparseMatrixPtr random_matrix(int64_t n, int64_t m, int per_row, uint64_t seed) {
+  Generator g(seed, 3);
+  std::vector<int64_t> r, c;
+  std::vector<double> v;
+  for (int64_t i = 0; i < n; ++i)
+    for (int k = 0; k < per_row; ++k) {
+      r.push_back(i);
+      c.push_back(static_cast<int64_t>(g.below(static_cast<uint64_t>(m))));
+      v.push_back(g.uniform() * 2 - 1);
+    }
+  return SparseMatrix::from_triplets(n, m, r, c, v);
+}
+
+void expect_near_vectors(const std::vector<double>& a, const std::vector<double>& b, double tol) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], tol) << "at " << i;
+}
+
+TEST(Sparse, FromTripletsSumsDuplicates) {
+  SparseMatrixPtr A = small_matrix();
+  EXPECT_EQ(A->rows(), 3);
+  EXPECT_EQ(A->cols(), 4);
+  EXPECT_EQ(A->nnz(), 5);
+  EXPECT_EQ(A->to_dense(DType::f64).to_vector<double>(),
+            (std::vector<double>{0, 5, 0, -1, 0, 0, 0, 0, 4, 0, 0.5, -2}));
+  Tensor d32 = A->to_dense(DType::f32);
+  EXPECT_EQ(d32.dtype(), DType::f32);
+  EXPECT_EQ(d32.shape(), (Shape{3, 4}));
+}
+
+TEST(Sparse, TransposeIsSharedAndCorrect) {
+  SparseMatrixPtr A = small_matrix();
+  SparseMatrixPtr At = A->transpose();
+  EXPECT_EQ(At->rows(), 4);
+  EXPECT_EQ(At->cols(), 3);
+  EXPECT_EQ(At->nnz(), 5);
+  EXPECT_EQ(At->to_dense(DType::f64).to_vector<double>(),
+            transpose(A->to_dense(DType::f64), 0, 1).to_vector<double>());
+  EXPECT_EQ(&At->data(), &A->data());  // the same stored matrices, no recomputation
+  EXPECT_EQ(At->transpose()->to_dense(DType::f64).to_vector<double>(), A->to_dense(DType::f64).to_vector<double>());
+}
+
+TEST(Sparse, SpmmValues) {
+  SparseMatrixPtr A = small_matrix();
+  // Hand-computed: rows [0 5 0 -1], [0 0 0 0], [4 0 0.5 -2] times x = [1 2 3 4].
+  Tensor x = Tensor::from_values({1, 2, 3, 4}, {4}, DType::f64);
+  Tensor y = spmm(A, x);
+  EXPECT_EQ(y.shape(), (Shape{3}));
+  EXPECT_EQ(y.to_vector<double>(), (std::vector<double>{6, 0, -2.5}));
+  for (DType dt : {DType::f32, DType::f64}) {
+    Tensor dense = A->to_dense(dt);
+    Tensor x2 = to_dtype(test::uniform64({4, 3}, 1, -1, 1, false), dt);
+    Tensor x3 = to_dtype(test::uniform64({2, 4, 3}, 2, -1, 1, false), dt);
+    Tensor y2 = spmm(A, x2), y3 = spmm(A, x3);
+    EXPECT_EQ(y2.dtype(), dt);
+    EXPECT_EQ(y2.shape(), (Shape{3, 3}));
+    EXPECT_EQ(y3.shape(), (Shape{2, 3, 3}));
+    const double tol = dt == DType::f32 ? 1e-5 : 1e-12;
+    expect_near_vectors(y2.to_double_vector(), matmul(dense, x2).to_double_vector(), tol);
+    expect_near_vectors(y3.to_double_vector(), matmul(dense, x3).to_double_vector(), tol);
+  }
+}
+
+TEST(Sparse, SpmmNonContiguousInput) {
+  SparseMatrixPtr A = small_matrix();
+  Tensor x = transpose(test::uniform64({3, 4}, 5, -1, 1, false), 0, 1);  // [4, 3], column-major
+  ASSERT_FALSE(x.is_contiguous());
+  expect_near_vectors(spmm(A, x).to_double_vector(), matmul(A->to_dense(DType::f64), x).to_double_vector(), 1e-12);
+}
+
+TEST(Sparse, SpmmGradientIsTransposeProduct) {
+  SparseMatrixPtr A = small_matrix();
+  Tensor x = test::uniform64({4, 2}, 3);
+  Tensor w = test::uniform64({3, 2}, 4, -1, 1, false);
+  sum(spmm(A, x) * w).backward();
+  expect_near_vectors(x.grad().to_vector<double>(),
+                      matmul(transpose(A->to_dense(DType::f64), 0, 1), w).to_vector<double>(), 1e-12);
+}
+
+TEST(Sparse, SpmmGradients) {
+  SparseMatrixPtr A = small_matrix();
+  test::expect_gradients("spmm [m]", [A](const Tensors& t) { return Tensors{spmm(A, t[0])}; },
+                         {test::uniform64({4}, 6)});
+  test::expect_gradients("spmm [m, f]", [A](const Tensors& t) { return Tensors{spmm(A, t[0])}; },
+                         {test::uniform64({4, 2}, 7)});
+  test::expect_gradients("spmm [b, m, f]", [A](const Tensors& t) { return Tensors{spmm(A, t[0])}; },
+                         {test::uniform64({2, 4, 2}, 8)});
+  // Nonlinear in x, so the second derivative is not zero: x^T A^T A x style.
+  SparseMatrixPtr S = SparseMatrix::from_triplets(3, 3, {0, 1, 2, 0, 2}, {0, 1, 2, 2, 0}, {2, -1, 1, 0.5, 0.5});
+  test::expect_gradients("spmm squared", [S](const Tensors& t) {
+    Tensor y = spmm(S, t[0]);
+    return Tensors{y * spmm(S, y * t[0])};
+  }, {test::uniform64({3, 2}, 9)});
+}
+
+TEST(Sparse, SpmmDeterministicAcrossThreads) {
+  SparseMatrixPtr A = random_matrix(600, 500, 12, 11);
+  Tensor x = to_dtype(test::uniform64({500, 16}, 12, -1, 1, false), DType::f32);
+  const int saved = num_threads();
+  set_num_threads(1);
+  std::vector<float> one = spmm(A, x).to_vector<float>();
+  set_num_threads(2);
+  std::vector<float> two = spmm(A, x).to_vector<float>();
+  std::vector<float> again = spmm(A, x).to_vector<float>();
+  set_num_threads(saved);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(two, again);
+}
+
+TEST(Sparse, Errors) {
+  expect_error([] { SparseMatrix::from_triplets(3, 4, {0, 3}, {0, 0}, {1, 1}); }, {"from_triplets", "(3, 0)", "3x4"});
+  expect_error([] { SparseMatrix::from_triplets(3, 4, {0}, {-1}, {1}); }, {"from_triplets", "(0, -1)"});
+  expect_error([] { SparseMatrix::from_triplets(3, 4, {0, 1}, {0}, {1, 1}); }, {"from_triplets"});
+  expect_error([] { SparseMatrix::from_triplets(-1, 4, {}, {}, {}); }, {"from_triplets", "negative"});
+  SparseMatrixPtr A = small_matrix();
+  expect_error([&] { spmm(A, Tensor::zeros({5}, DType::f64)); }, {"spmm", "sparse[3,4]", "float64[5]"});
+  expect_error([&] { spmm(A, Tensor::zeros({2, 3, 2})); }, {"spmm", "sparse[3,4]", "float32[2,3,2]"});
+  expect_error([&] { spmm(A, Tensor::zeros({1, 2, 4, 2})); }, {"spmm", "float32[1,2,4,2]"});
+  expect_error([&] { spmm(A, Tensor::scalar(1.0)); }, {"spmm", "float32[]"});
+  expect_error([&] { spmm(A, Tensor::zeros({4}, DType::i64)); }, {"spmm", "int64"});
+  expect_error([&] { spmm(nullptr, Tensor::zeros({4})); }, {"spmm"});
+}
+
+}  // namespace
+}  // namespace hf
