@@ -62,9 +62,9 @@ Tensors AccumulateGrad::apply(const Tensors& grads) {
   const Tensor& g = grads.at(0);
   AutogradMeta& meta = variable_.autograd_meta();
   if (!meta.grad) {
-    // Under create_graph keep the graph of the gradient; otherwise own a copy so later in-place
-    // accumulation cannot write into a tensor that something else aliases.
-    meta.grad = (GradMode::enabled() ? g : g.contiguous_copy()).impl_shared();
+    // Always own a copy, so later in-place accumulation cannot write into a tensor that something else
+    // aliases (a caller's grad_output, say); under create_graph the copy is differentiable (add of 0).
+    meta.grad = (GradMode::enabled() ? add(g, 0.0) : g.contiguous_copy()).impl_shared();
   } else if (GradMode::enabled()) {
     meta.grad = add(Tensor(meta.grad), g).impl_shared();
   } else {
