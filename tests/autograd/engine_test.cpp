@@ -58,6 +58,27 @@ TEST(Engine, AccumulatesAcrossBackwardCalls) {
   EXPECT_EQ(z.grad().to_vector<double>(), (std::vector<double>{7}));
 }
 
+TEST(Engine, CreateGraphBackwardDoesNotAliasGradOutput) {
+  Tensor x = Tensor::from_values({1, 2}, {2}, DType::f64).set_requires_grad();
+  Tensor c = Tensor::from_values({3, 4}, {2}, DType::f64);
+  Tensor go = Tensor::from_values({10, 20}, {2}, DType::f64);
+  (x * x + c).backward(go, /*retain_graph=*/false, /*create_graph=*/true);
+  Tensor g = x.grad();
+  EXPECT_EQ(g.to_vector<double>(), (std::vector<double>{20, 80}));  // 2 x go
+  EXPECT_TRUE(g.requires_grad());  // differentiable under create_graph
+  EXPECT_EQ(grad({sum(g)}, {x})[0].to_vector<double>(), (std::vector<double>{20, 40}));
+  // A later plain backward accumulates into .grad without touching the caller's tensors.
+  Tensor y = Tensor::from_values({1}, {1}, DType::f64).set_requires_grad();
+  Tensor go2 = Tensor::from_values({5}, {1}, DType::f64);
+  (y + Tensor::from_values({1}, {1}, DType::f64)).backward(go2, false, true);
+  sum(y * 2.0).backward();
+  EXPECT_EQ(go2.to_vector<double>(), (std::vector<double>{5}));
+  EXPECT_EQ(y.grad().to_vector<double>(), (std::vector<double>{7}));
+  // Break the leaf -> .grad -> graph -> leaf cycle that create_graph leaves behind.
+  x.set_grad(Tensor());
+  y.set_grad(Tensor());
+}
+
 TEST(Engine, NoGradScopeRecordsNothing) {
   Tensor x = Tensor::ones({2}, DType::f64).set_requires_grad();
   Tensor y;
