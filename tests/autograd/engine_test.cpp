@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <string>
 
 #include "framework/autograd/node.h"
 #include "framework/core/threads.h"
@@ -211,6 +214,24 @@ TEST(Engine, NumThreads) {
   EXPECT_EQ(num_threads(), 3);
   set_num_threads(0);
   EXPECT_EQ(num_threads(), 1);
+}
+
+// The pool is sized from HEADFORGE_THREADS at start-up: checked in a child run of this binary.
+TEST(Engine, NumThreadsFollowsEnvironment) {
+  if (std::getenv("HF_ENGINE_TEST_CHILD")) {
+    std::printf("child num_threads=%d\n", num_threads());
+    return;
+  }
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+  const std::string cmd = "HF_ENGINE_TEST_CHILD=1 HEADFORGE_THREADS=3 '" + self +
+                          "' --gtest_filter=Engine.NumThreadsFollowsEnvironment 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+  EXPECT_EQ(pclose(pipe), 0) << out;
+  EXPECT_NE(out.find("child num_threads=3"), std::string::npos) << out;
 }
 
 // D(x) = sum((x W1 + b1)^2 * v); R1 = ||dD/dx||^2 through create_graph, differentiated again in the params.
