@@ -76,18 +76,15 @@ Tensor batched_matmul(const Tensor& a_in, const Tensor& b_in) {
         with_map(pb + ob, k, m, brs, bcs, [&](const auto& B) { o.noalias() = A * B; });
       });
     };
-    const int64_t threads = num_threads();
+    // Fixed blocks of rows, whatever the thread count: each output element is computed by the same Eigen
+    // call with the same blocking, so results do not depend on how many threads share the work.
+    constexpr int64_t kRows = 128;
+    const int64_t blocks = (n + kRows - 1) / kRows;
     const bool big = nbatch * n * m * k >= (1 << 16);
-    if (nbatch >= threads || n < 2 * threads || !big) {
-      parallel_for(nbatch, [&](int64_t bi) { product(bi, 0, n); }, big);
-    } else {
-      // Few large products: split rows into one block per thread (fixed for a given thread count).
-      const int64_t blocks = threads, rows = (n + blocks - 1) / blocks;
-      parallel_for(nbatch * blocks, [&](int64_t u) {
-        int64_t bi = u / blocks, r0 = (u % blocks) * rows, r1 = std::min(n, r0 + rows);
-        if (r0 < r1) product(bi, r0, r1);
-      });
-    }
+    parallel_for(nbatch * blocks, [&](int64_t u) {
+      const int64_t bi = u / blocks, r0 = (u % blocks) * kRows;
+      product(bi, r0, std::min(n, r0 + kRows));
+    }, big);
   });
   return out;
 }

@@ -6,5 +6,7 @@
 #include "framework/ops/broadcast.h"
 #include "framework/ops/reduce.h"
 #include "framework/ops/shape.h"
+#include "framework/ops/dropout.h"
 #include "framework/ops/matmul.h"
+#include "framework/ops/sparse.h"
 #include "framework/core/rng.h"

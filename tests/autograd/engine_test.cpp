@@ -202,6 +202,15 @@ TEST(Engine, DeterministicMatmul) {
   a.set_grad(Tensor());
   sum(matmul(a, b)).backward();
   EXPECT_EQ(g1, a.grad().to_vector<float>());
+  // Row blocks do not depend on the thread count, so neither do the bits.
+  ThreadsGuard restore;
+  Tensor c = Tensor::randn({300, 256}, gen), d = Tensor::randn({256, 200}, gen);
+  set_num_threads(1);
+  std::vector<float> one = matmul(c, d).to_vector<float>();
+  for (int t : {2, 3, 4}) {
+    set_num_threads(t);
+    EXPECT_EQ(one, matmul(c, d).to_vector<float>()) << t << " threads";
+  }
 }
 
 TEST(Engine, NumThreads) {
