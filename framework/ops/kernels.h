@@ -1,10 +1,36 @@
 // Elementwise kernel helpers shared by the op families: map one, two or three (broadcast) tensors of the
 // same floating dtype into a fresh contiguous tensor. Ops call these inside dispatch_float.
 #pragma once
+#include <algorithm>
+#include <vector>
+
 #include "framework/core/iter.h"
 #include "framework/core/tensor.h"
 
 namespace hf::kernels {
+
+// A fresh dense tensor of `shape` whose memory order follows `ref`'s when ref has that shape, so layouts such as
+// channels-last survive elementwise ops instead of being converted back to row-major.
+inline Tensor empty_like_layout(const Tensor& ref, const Shape& shape, DType dtype) {
+  if (ref.shape() != shape || ref.is_contiguous()) return Tensor::empty(shape, dtype);
+  const size_t nd = shape.size();
+  std::vector<size_t> order(nd);
+  for (size_t i = 0; i < nd; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ref.strides()[a] > ref.strides()[b]; });
+  Shape strides(nd);
+  int64_t acc = 1;
+  for (size_t i = nd; i-- > 0;) {
+    strides[order[i]] = acc;
+    acc *= shape[order[i]];
+  }
+  Tensor base = Tensor::empty({shape_numel(shape)}, dtype);
+  return Tensor::make_view(base.storage(), 0, shape, strides, dtype);
+}
+
+// The operand whose layout an output of `shape` follows: the first with exactly that shape.
+inline const Tensor& layout_ref(const Tensor& a, const Tensor& b, const Shape& shape) {
+  return a.shape() == shape ? a : b;
+}
 
 template <typename T>
 inline const T* base_ptr(const Tensor& t) {
@@ -14,16 +40,16 @@ inline const T* base_ptr(const Tensor& t) {
 // out[i] = f(x[i])
 template <typename T, typename F>
 Tensor map1(const Tensor& x, F f) {
-  Tensor out = Tensor::empty(x.shape(), x.dtype());
+  Tensor out = empty_like_layout(x, x.shape(), x.dtype());
   T* o = out.data<T>();
   const T* a = base_ptr<T>(x);
   for_each_run<2>(x.shape(), {out.strides(), x.strides()}, [&](const Offsets<2>& off, int64_t n, const Offsets<2>& s) {
     T* po = o + off[0];
     const T* pa = a + off[1];
-    if (s[1] == 1) {
+    if (s[0] == 1 && s[1] == 1) {
       for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i]);
     } else {
-      for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i * s[1]]);
+      for (int64_t i = 0; i < n; ++i) po[i * s[0]] = f(pa[i * s[1]]);
     }
   });
   return out;
@@ -32,7 +58,7 @@ Tensor map1(const Tensor& x, F f) {
 // out[i] = f(x[i], y[i]) over the broadcast shape.
 template <typename T, typename F>
 Tensor map2(const Tensor& x, const Tensor& y, const Shape& shape, F f) {
-  Tensor out = Tensor::empty(shape, x.dtype());
+  Tensor out = empty_like_layout(layout_ref(x, y, shape), shape, x.dtype());
   T* o = out.data<T>();
   const T* a = base_ptr<T>(x);
   const T* b = base_ptr<T>(y);
@@ -42,13 +68,13 @@ Tensor map2(const Tensor& x, const Tensor& y, const Shape& shape, F f) {
     T* po = o + off[0];
     const T* pa = a + off[1];
     const T* pb = b + off[2];
-    if (s[1] == 1 && s[2] == 1) {
+    if (s[0] == 1 && s[1] == 1 && s[2] == 1) {
       for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i], pb[i]);
-    } else if (s[1] == 1 && s[2] == 0) {
+    } else if (s[0] == 1 && s[1] == 1 && s[2] == 0) {
       const T vb = *pb;
       for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i], vb);
     } else {
-      for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i * s[1]], pb[i * s[2]]);
+      for (int64_t i = 0; i < n; ++i) po[i * s[0]] = f(pa[i * s[1]], pb[i * s[2]]);
     }
   });
   return out;
@@ -57,7 +83,7 @@ Tensor map2(const Tensor& x, const Tensor& y, const Shape& shape, F f) {
 // out[i] = f(x[i], y[i], z[i]) over the broadcast shape; z may have any dtype Z (a mask, for one).
 template <typename T, typename Z, typename F>
 Tensor map3(const Tensor& x, const Tensor& y, const Tensor& z, const Shape& shape, DType out_dtype, F f) {
-  Tensor out = Tensor::empty(shape, out_dtype);
+  Tensor out = empty_like_layout(layout_ref(x, layout_ref(y, z, shape), shape), shape, out_dtype);
   T* o = out.data<T>();
   const T* a = base_ptr<T>(x);
   const T* b = base_ptr<T>(y);
@@ -66,7 +92,8 @@ Tensor map3(const Tensor& x, const Tensor& y, const Tensor& z, const Shape& shap
   Shape sb = broadcast_strides(y.shape(), y.strides(), shape);
   Shape sc = broadcast_strides(z.shape(), z.strides(), shape);
   for_each_run<4>(shape, {out.strides(), sa, sb, sc}, [&](const Offsets<4>& off, int64_t n, const Offsets<4>& s) {
-    for (int64_t i = 0; i < n; ++i) o[off[0] + i] = f(a[off[1] + i * s[1]], b[off[2] + i * s[2]], c[off[3] + i * s[3]]);
+    for (int64_t i = 0; i < n; ++i)
+      o[off[0] + i * s[0]] = f(a[off[1] + i * s[1]], b[off[2] + i * s[2]], c[off[3] + i * s[3]]);
   });
   return out;
 }

@@ -119,3 +119,29 @@ TEST(SharedData, FoundBesideTheSourceTree) {
 
 }  // namespace
 }  // namespace hf
+
+namespace hf {
+namespace {
+
+// Channels-last [N, C, H, W] with strides (HWC, 1, WC, C): elementwise results keep that memory order.
+TEST(Tensor, ElementwiseOutputsFollowTheInputLayout) {
+  Tensor base = Tensor::arange(2 * 3 * 4 * 5, DType::f64);
+  Tensor nhwc = permute(reshape(base, {2, 4, 5, 3}), {0, 3, 1, 2});
+  ASSERT_EQ(nhwc.strides(), (Shape{60, 1, 15, 3}));
+  Tensor bias = Tensor::from_values({10, 20, 30}, {1, 3, 1, 1}, DType::f64);
+  Tensor y = nhwc * 2.0 + bias;
+  EXPECT_EQ(y.strides(), nhwc.strides());
+  std::vector<double> expect = nhwc.to_vector<double>();
+  for (size_t i = 0; i < expect.size(); ++i) expect[i] = expect[i] * 2 + 10 * (1 + (i / 20) % 3);
+  EXPECT_EQ(y.to_vector<double>(), expect);
+  // Mixed layouts: the output follows the first full-shape operand and stays correct.
+  Tensor rowmajor = nhwc.contiguous_copy();
+  Tensor z = rowmajor + nhwc;
+  EXPECT_TRUE(z.is_contiguous());
+  Tensor w = nhwc + rowmajor;
+  EXPECT_EQ(w.strides(), nhwc.strides());
+  EXPECT_EQ(z.to_vector<double>(), w.to_vector<double>());
+}
+
+}  // namespace
+}  // namespace hf
