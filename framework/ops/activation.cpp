@@ -4,19 +4,12 @@
 
 #include "framework/autograd/node.h"
 #include "framework/ops/arith.h"
+#include "framework/ops/elementwise.h"
 #include "framework/ops/kernels.h"
 
 namespace hf {
 
 namespace {
-
-// A constant tensor of x's dtype: 1 where pred(x) holds, 0 elsewhere (no autograd, so no second derivative).
-template <typename P>
-Tensor mask_where(const Tensor& x, const char* op, P pred) {
-  return dispatch_float(x.dtype(), op, [&]<typename T>() {
-    return kernels::map1<T>(x, [pred](T v) { return pred(static_cast<double>(v)) ? T(1) : T(0); });
-  });
-}
 
 // out = f(x) elementwise for a floating x (f takes and returns the element type).
 template <typename F>
@@ -29,8 +22,9 @@ Tensor unary(const char* op, const Tensor& x, F f) {
 
 Tensor relu(const Tensor& x) {
   Tensor y = unary("relu", x, [](auto v) { return v > 0 ? v : decltype(v)(0); });
+  // where, not a 0/1 product, so an infinite incoming gradient on the flat side gives 0, not NaN.
   return record("relu", {x}, y, {x}, [](const BackwardContext& c) {
-    return Tensors{c.grad() * mask_where(c.saved(0), "relu", [](double v) { return v > 0; })};
+    return Tensors{where(gt(c.saved(0), 0.0), c.grad(), 0.0)};
   });
 }
 
@@ -40,10 +34,7 @@ Tensor leaky_relu(const Tensor& x, double negative_slope) {
     return v > 0 ? v : static_cast<T>(negative_slope) * v;
   });
   return record("leaky_relu", {x}, y, {x}, [negative_slope](const BackwardContext& c) {
-    // slope: 1 on the positive side, negative_slope elsewhere, as a constant.
-    Tensor pos = mask_where(c.saved(0), "leaky_relu", [](double v) { return v > 0; });
-    Tensor slope = add(mul(pos, 1.0 - negative_slope), negative_slope);
-    return Tensors{c.grad() * slope};
+    return Tensors{where(gt(c.saved(0), 0.0), c.grad(), mul(c.grad(), negative_slope))};
   });
 }
 
@@ -54,9 +45,7 @@ Tensor elu(const Tensor& x, double alpha) {
   });
   return record("elu", {x}, y, {x, y}, [alpha](const BackwardContext& c) {
     // d/dx = 1 for x > 0, alpha * exp(x) = y + alpha otherwise (y keeps the second derivative).
-    Tensor pos = mask_where(c.saved(0), "elu", [](double v) { return v > 0; });
-    Tensor neg_side = rsub(1.0, pos);
-    return Tensors{c.grad() * (pos + neg_side * add(c.saved(1), alpha))};
+    return Tensors{where(gt(c.saved(0), 0.0), c.grad(), c.grad() * add(c.saved(1), alpha))};
   });
 }
 
@@ -93,9 +82,9 @@ Tensor softplus(const Tensor& x, double beta, double threshold) {
   });
   return record("softplus", {x}, y, {x}, [beta, threshold](const BackwardContext& c) {
     Tensor xv = c.saved(0);
-    Tensor lin = mask_where(xv, "softplus", [beta, threshold](double v) { return beta * v > threshold; });
-    // d/dx = sigmoid(beta x) on the smooth side, 1 on the linear side.
-    return Tensors{c.grad() * (lin + rsub(1.0, lin) * sigmoid(mul(xv, beta)))};
+    // d/dx = 1 on the linear side, sigmoid(beta x) on the smooth side.
+    Tensor linear = gt(mul(xv.detach(), beta), threshold);
+    return Tensors{where(linear, c.grad(), c.grad() * sigmoid(mul(xv, beta)))};
   });
 }
 

@@ -1,5 +1,5 @@
 // Activations: relu, leaky_relu, elu, tanh, sigmoid, softplus (torch semantics and defaults).
-// Backwards are written with differentiable ops; piecewise masks are constants (zero second derivative).
+// Backwards are differentiable ops; the piecewise masks are constants (zero second derivative).
 #pragma once
 #include "framework/core/tensor.h"
 

@@ -176,7 +176,7 @@ Tensor clamp(const Tensor& x, std::optional<double> lo, std::optional<double> hi
     return d < l ? static_cast<T>(l) : (d > h ? static_cast<T>(h) : v);  // NaN passes through
   });
   return record("clamp", {x}, y, {x}, [l, h](const BackwardContext& c) {
-    return Tensors{c.grad() * mask_of(c.saved(0), "clamp", [l, h](double v) { return l < v && v < h; })};
+    return Tensors{where(mask_of(c.saved(0), "clamp", [l, h](double v) { return l < v && v < h; }), c.grad(), 0.0)};
   });
 }
 

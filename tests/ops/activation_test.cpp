@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "framework/autograd/engine.h"
 #include "framework/ops/activation.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/reduce.h"
@@ -14,7 +15,9 @@ namespace {
 void expect_values(const Tensor& t, const std::vector<double>& want, double tol = 1e-12) {
   std::vector<double> got = t.to_double_vector();
   ASSERT_EQ(got.size(), want.size());
-  for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], tol) << "element " << i;
+  for (size_t i = 0; i < want.size(); ++i) {
+    if (got[i] != want[i]) EXPECT_NEAR(got[i], want[i], tol) << "element " << i;  // != lets infinities match
+  }
 }
 
 template <typename F>
@@ -90,6 +93,17 @@ TEST(Activation, ReluGradientValues) {
   Tensor z = Tensor::from_values({-1.0, 2.0}, {2}, DType::f64).set_requires_grad();
   sum(leaky_relu(z, 0.1)).backward();
   expect_values(z.grad(), {0.1, 1.0});
+}
+
+TEST(Activation, FlatSidesStopInfiniteGradients) {
+  // The flat side of relu passes exactly 0, even for an infinite incoming gradient; elu is finite at +inf.
+  const double inf = std::numeric_limits<double>::infinity();
+  Tensor x = Tensor::from_values({-1.0, 2.0}, {2}, DType::f64).set_requires_grad();
+  Tensor g = grad({relu(x)}, {x}, {Tensor::full({2}, inf, DType::f64)})[0];
+  expect_values(g, {0.0, inf});
+  Tensor z = Tensor::from_values({inf, -1.0}, {2}, DType::f64).set_requires_grad();
+  expect_values(grad({sum(elu(z))}, {z})[0], {1.0, std::exp(-1.0)});
+  expect_values(grad({sum(softplus(z))}, {z})[0], {1.0, 1.0 / (1.0 + std::exp(1.0))});
 }
 
 TEST(Activation, Gradients) {

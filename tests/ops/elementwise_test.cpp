@@ -5,8 +5,10 @@
 
 #include "framework/autograd/engine.h"
 #include "framework/ops/arith.h"
+#include "framework/ops/broadcast.h"
 #include "framework/ops/elementwise.h"
 #include "framework/ops/reduce.h"
+#include "framework/ops/shape.h"
 #include "tests/support/op_check.h"
 
 namespace hf {
@@ -332,6 +334,46 @@ TEST(Elementwise, MaximumMinimumGradients) {
   sum(minimum(c, d)).backward();
   expect_values(c.grad(), {1, 0, 1});
   expect_values(d.grad(), {0, 1, 0});
+}
+
+// --- strided and large inputs ------------------------------------------------------------------
+
+TEST(Elementwise, StridedInputs) {
+  // Transposed (non-contiguous) and expanded (stride-0) operands give the same results as contiguous copies.
+  Tensor x = test::uniform64({3, 4}, 50, 0.2, 2.0, false);
+  Tensor xt = transpose(x, 0, 1);
+  Tensor xc = contiguous(xt);
+  ASSERT_FALSE(xt.is_contiguous());
+  EXPECT_EQ(exp(xt).to_double_vector(), exp(xc).to_double_vector());
+  EXPECT_EQ(pow(xt, 1.5).to_double_vector(), pow(xc, 1.5).to_double_vector());
+  EXPECT_EQ(clamp(xt, 0.5, 1.5).to_double_vector(), clamp(xc, 0.5, 1.5).to_double_vector());
+  Tensor y = test::uniform64({4, 3}, 51, 0.2, 2.0, false);
+  EXPECT_EQ(gt(xt, y).to_double_vector(), gt(xc, y).to_double_vector());
+  EXPECT_EQ(le(y, xt).to_double_vector(), le(y, xc).to_double_vector());
+  EXPECT_EQ(gt(xt, 1.0).to_double_vector(), gt(xc, 1.0).to_double_vector());
+  EXPECT_EQ(maximum(xt, y).to_double_vector(), maximum(xc, y).to_double_vector());
+  EXPECT_EQ(pow(xt, y).to_double_vector(), pow(xc, y).to_double_vector());
+  Tensor m = gt(x, 1.0);
+  EXPECT_EQ(where(transpose(m, 0, 1), xt, y).to_double_vector(), where(contiguous(transpose(m, 0, 1)), xc, y).to_double_vector());
+  Tensor row = expand(t64({1, 2, 3}, {1, 3}), {4, 3});
+  EXPECT_EQ(minimum(row, y).to_double_vector(), minimum(contiguous(row), y).to_double_vector());
+}
+
+TEST(Elementwise, LargeInputs) {
+  // Big enough for the parallel paths of the kernels.
+  const int64_t n = 40000;
+  Tensor x = test::uniform64({n}, 52, -1.0, 1.0, false);
+  std::vector<double> v = x.to_double_vector();
+  std::vector<double> m = gt(x, 0.0).to_double_vector();
+  std::vector<double> w = where(gt(x, 0.0), x, neg(x)).to_double_vector();
+  std::vector<double> c = clamp(x, -0.5, 0.5).to_double_vector();
+  std::vector<double> mx = maximum(x, Tensor::scalar(0.25, DType::f64)).to_double_vector();
+  for (int64_t i = 0; i < n; ++i) {
+    ASSERT_EQ(m[i], v[i] > 0 ? 1.0 : 0.0) << i;
+    ASSERT_EQ(w[i], std::abs(v[i])) << i;
+    ASSERT_EQ(c[i], std::min(std::max(v[i], -0.5), 0.5)) << i;
+    ASSERT_EQ(mx[i], std::max(v[i], 0.25)) << i;
+  }
 }
 
 // --- bad inputs --------------------------------------------------------------------------------
