@@ -16,7 +16,8 @@ void expect_values(const Tensor& t, const std::vector<double>& want, double tol 
   std::vector<double> got = t.to_double_vector();
   ASSERT_EQ(got.size(), want.size());
   for (size_t i = 0; i < want.size(); ++i) {
-    if (got[i] != want[i]) EXPECT_NEAR(got[i], want[i], tol) << "element " << i;  // != lets infinities match
+    if (got[i] == want[i]) continue;  // exact matches, infinities included
+    EXPECT_NEAR(got[i], want[i], tol) << "element " << i;
   }
 }
 
