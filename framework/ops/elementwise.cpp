@@ -103,7 +103,8 @@ Tensor pow(const Tensor& x, const Tensor& exponent) {
   return record("pow", {x, exponent}, y, {x, exponent, y}, [sx, se](const BackwardContext& c) {
     Tensor xv = c.saved(0), ev = c.saved(1);
     Tensor gx, ge;
-    if (c.needs_input_grad(0)) gx = sum_to(c.grad() * ev * pow(xv, add(ev, -1.0)), sx);
+    // e * x^(e-1), taken as 0 where e == 0 (x^-1 would be inf at x == 0).
+    if (c.needs_input_grad(0)) gx = sum_to(where(eq(ev, 0.0), 0.0, c.grad() * ev * pow(xv, add(ev, -1.0))), sx);
     if (c.needs_input_grad(1)) {
       // x^e * log x, taken as 0 where x == 0 (log of 1 there keeps the backward of the backward finite).
       Tensor at_zero = eq(xv, 0.0);

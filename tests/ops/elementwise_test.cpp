@@ -149,6 +149,13 @@ TEST(Elementwise, PowGradients) {
   test::expect_gradients("pow base only", f, {x, test::uniform64({3}, 14, -1, 2, false)});
 }
 
+TEST(Elementwise, PowBaseGradientAtZeroExponent) {
+  Tensor x = t64({0.0, 2.0}, {2}).set_requires_grad();
+  Tensor e = t64({0.0, 3.0}, {2});
+  expect_values(grad({sum(pow(x, e))}, {x})[0], {0.0, 12.0});
+  expect_values(grad({sum(pow(x, 0.0))}, {x})[0], {0.0, 0.0});
+}
+
 TEST(Elementwise, PowExponentGradientAtZeroBase) {
   Tensor x = t64({0.0, 2.0}, {2});
   Tensor e = t64({2.0, 3.0}, {2}).set_requires_grad();
