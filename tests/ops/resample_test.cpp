@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "framework/autograd/engine.h"
+#include "framework/core/rng.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/reduce.h"
 #include "framework/ops/resample.h"
@@ -85,6 +86,43 @@ Upfirdn2dParams params(int64_t up, int64_t down, std::array<int64_t, 4> pad, boo
   p.flip_filter = flip;
   p.gain = gain;
   return p;
+}
+
+// A literal transcription of StyleGAN2-ADA's _upfirdn2d_ref on one plane: insert zeros, pad, crop, correlate
+// with the (flipped unless flip_filter) filter times gain, keep every down-th sample.
+std::vector<double> upfirdn2d_literal(const std::vector<double>& x, int64_t H, int64_t W, const std::vector<double>& f,
+                                      int64_t fh, int64_t fw, const Upfirdn2dParams& p, int64_t& Ho, int64_t& Wo) {
+  const int64_t Hu = H * p.upy, Wu = W * p.upx;
+  std::vector<double> u(static_cast<size_t>(Hu * Wu), 0.0);
+  for (int64_t h = 0; h < H; ++h)
+    for (int64_t w = 0; w < W; ++w) u[(h * p.upy) * Wu + w * p.upx] = x[h * W + w];
+  const int64_t H1 = Hu + std::max<int64_t>(p.pady0, 0) + std::max<int64_t>(p.pady1, 0);
+  const int64_t W1 = Wu + std::max<int64_t>(p.padx0, 0) + std::max<int64_t>(p.padx1, 0);
+  std::vector<double> p1(static_cast<size_t>(H1 * W1), 0.0);
+  for (int64_t h = 0; h < Hu; ++h)
+    for (int64_t w = 0; w < Wu; ++w)
+      p1[(h + std::max<int64_t>(p.pady0, 0)) * W1 + w + std::max<int64_t>(p.padx0, 0)] = u[h * Wu + w];
+  const int64_t r0 = std::max<int64_t>(-p.pady0, 0), r1 = H1 - std::max<int64_t>(-p.pady1, 0);
+  const int64_t c0 = std::max<int64_t>(-p.padx0, 0), c1 = W1 - std::max<int64_t>(-p.padx1, 0);
+  const int64_t Hp = r1 - r0, Wp = c1 - c0;
+  std::vector<double> wt(static_cast<size_t>(fh * fw));
+  for (int64_t i = 0; i < fh; ++i)
+    for (int64_t j = 0; j < fw; ++j)
+      wt[i * fw + j] = p.gain * (p.flip_filter ? f[i * fw + j] : f[(fh - 1 - i) * fw + (fw - 1 - j)]);
+  std::vector<double> out;
+  Ho = Wo = 0;
+  for (int64_t o = 0; o + fh <= Hp; o += p.downy) {
+    ++Ho;
+    Wo = 0;
+    for (int64_t q = 0; q + fw <= Wp; q += p.downx) {
+      ++Wo;
+      double s = 0;
+      for (int64_t i = 0; i < fh; ++i)
+        for (int64_t j = 0; j < fw; ++j) s += wt[i * fw + j] * p1[(r0 + o + i) * W1 + c0 + q + j];
+      out.push_back(s);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -197,6 +235,50 @@ TEST(Resample, Upfirdn2dGradientsAndAdjoint) {
   expect_values(b, a.to_double_vector());
   test::expect_gradients("upfirdn2d channels-last",
                          [f4](const Tensors& in) { return Tensors{downsample2d(channels_last(in[0]), f4)}; }, {x});
+}
+
+TEST(Resample, Upfirdn2dMatchesLiteralReference) {
+  Generator gen(77, 3);
+  auto pick = [&](int64_t lo, int64_t hi) { return lo + static_cast<int64_t>(gen.uniform() * (hi - lo + 1)) % (hi - lo + 1); };
+  int checked = 0;
+  for (int trial = 0; trial < 200 && checked < 60; ++trial) {
+    const int64_t H = pick(1, 5), W = pick(1, 5);
+    const bool sep = gen.uniform() < 0.4;
+    const int64_t fh = pick(1, 4), fw = sep ? fh : pick(1, 4);
+    Upfirdn2dParams p;
+    p.upx = pick(1, 3);
+    p.upy = pick(1, 3);
+    p.downx = pick(1, 3);
+    p.downy = pick(1, 3);
+    p.padx0 = pick(-2, 3);
+    p.padx1 = pick(-2, 3);
+    p.pady0 = pick(-2, 3);
+    p.pady1 = pick(-2, 3);
+    p.flip_filter = gen.uniform() < 0.5;
+    p.gain = 0.5 + gen.uniform();
+    if (H * p.upy + p.pady0 + p.pady1 < fh || W * p.upx + p.padx0 + p.padx1 < fw) continue;
+    Tensor x = test::uniform64({1, 1, H, W}, 100 + trial, -1, 1, false);
+    Tensor f = test::uniform64(sep ? Shape{fh} : Shape{fh, fw}, 200 + trial, -1, 1, false);
+    std::vector<double> f2 = f.to_double_vector();
+    if (sep) {
+      f2.clear();
+      for (double a : f.to_double_vector())
+        for (double b : f.to_double_vector()) f2.push_back(a * b);
+    }
+    int64_t Ho = 0, Wo = 0;
+    const std::vector<double> want = upfirdn2d_literal(x.to_double_vector(), H, W, f2, fh, fw, p, Ho, Wo);
+    Tensor y = upfirdn2d(x, f, p);
+    SCOPED_TRACE(::testing::Message() << "trial " << trial << " x " << H << "x" << W << " f " << fh << "x" << fw
+                                      << " up " << p.upx << "," << p.upy << " down " << p.downx << "," << p.downy
+                                      << " pad " << p.padx0 << "," << p.padx1 << "," << p.pady0 << "," << p.pady1);
+    ASSERT_EQ(y.shape(), (Shape{1, 1, Ho, Wo}));
+    expect_values(y, want);
+    // And its gradient is the adjoint.
+    Tensor yy = test::uniform64(y.shape(), 300 + trial, -1, 1, false);
+    EXPECT_NEAR(dot(y, yy), dot(x, upfirdn2d_adjoint(yy, f, p, x.shape())), 1e-12);
+    ++checked;
+  }
+  EXPECT_GE(checked, 40);
 }
 
 // --- nearest -------------------------------------------------------------------------------------------
