@@ -18,10 +18,33 @@ int64_t floor_div(int64_t a, int64_t b) { return a / b - ((a % b != 0) && ((a < 
 // --- upfirdn2d -----------------------------------------------------------------------------------------
 
 // The 2-D filter (row-major [fh, fw], as given: before flip and gain); a 1-D filter is stored as its outer product.
+// A rank-1 filter (1-D, or an outer product such as setup_filter's) also keeps its factors w = u v^T, for the
+// faster two-pass kernel.
 struct Fir {
   std::vector<double> w;
   int64_t fh = 0, fw = 0;
+  bool separable = false;
+  std::vector<double> u, v;
 };
+
+// Factors an exactly rank-1 filter (products of float32 values are exact in double, so setup_filter's filters
+// qualify); leaves others alone.
+void factor_rank1(Fir& f) {
+  size_t best = 0;
+  for (size_t i = 1; i < f.w.size(); ++i)
+    if (std::abs(f.w[i]) > std::abs(f.w[best])) best = i;
+  const int64_t r = static_cast<int64_t>(best) / f.fw, c = static_cast<int64_t>(best) % f.fw;
+  const double pivot = f.w[best];
+  if (pivot == 0) return;
+  for (int64_t i = 0; i < f.fh; ++i)
+    for (int64_t j = 0; j < f.fw; ++j)
+      if (f.w[i * f.fw + j] * pivot != f.w[i * f.fw + c] * f.w[r * f.fw + j]) return;
+  f.u.resize(f.fh);
+  f.v.resize(f.fw);
+  for (int64_t i = 0; i < f.fh; ++i) f.u[i] = f.w[i * f.fw + c];
+  for (int64_t j = 0; j < f.fw; ++j) f.v[j] = f.w[r * f.fw + j] / pivot;
+  f.separable = true;
+}
 
 std::shared_ptr<const Fir> read_filter(const Tensor& f, const char* op) {
   HF_CHECK(f.defined(), op, ": undefined filter");
@@ -35,12 +58,16 @@ std::shared_ptr<const Fir> read_filter(const Tensor& f, const char* op) {
     fir->fh = f.shape()[0];
     fir->fw = f.shape()[1];
     fir->w = std::move(v);
+    factor_rank1(*fir);
   } else {
     const int64_t k = f.shape()[0];
     fir->fh = fir->fw = k;
     fir->w.resize(static_cast<size_t>(k * k));
     for (int64_t i = 0; i < k; ++i)
       for (int64_t j = 0; j < k; ++j) fir->w[i * k + j] = v[i] * v[j];
+    fir->u = v;
+    fir->v = v;
+    fir->separable = true;
   }
   return fir;
 }
@@ -82,30 +109,74 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
   const Taps tx = axis_taps(Wo, gx.W, p.upx, p.downx, p.padx0, fir->fw);
   Tensor y = planes::empty_like_order(x, {gx.N, gx.C, Ho, Wo}, x.dtype());
   const Geom gy = planes::geom(y);
+  const int64_t fh = fir->fh, fw = fir->fw;
+  const int64_t nxt = static_cast<int64_t>(tx.tap.size());
   dispatch_float(x.dtype(), op, [&]<typename T>() {
-    // Correlation weights: the filter flipped on both axes unless flip_filter (a true convolution), times gain.
-    const int64_t fh = fir->fh, fw = fir->fw;
-    std::vector<T> w(static_cast<size_t>(fh * fw));
-    for (int64_t i = 0; i < fh; ++i)
-      for (int64_t j = 0; j < fw; ++j)
-        w[i * fw + j] = static_cast<T>(p.gain * (p.flip_filter ? fir->w[i * fw + j]
-                                                               : fir->w[(fh - 1 - i) * fw + (fw - 1 - j)]));
     const T* xp = planes::cbase<T>(x);
     T* yp = planes::base<T>(y);
-    const int64_t work = static_cast<int64_t>(ty.tap.size()) * static_cast<int64_t>(tx.tap.size());
+    std::vector<int64_t> xoff(static_cast<size_t>(nxt));
+    for (int64_t b = 0; b < nxt; ++b) xoff[b] = tx.src[b] * gx.sW;
+    // Correlation weights: the filter flipped on both axes unless flip_filter (a true convolution), times gain.
+    auto weight = [&](const std::vector<double>& f, int64_t n, int64_t i) { return p.flip_filter ? f[i] : f[n - 1 - i]; };
+    if (fir->separable) {
+      // Two passes: along x into an [H, Wo] buffer, then along y a row at a time (the inner loop over ox is dense).
+      std::vector<T> wx(static_cast<size_t>(nxt)), wy(ty.tap.size());
+      for (int64_t b = 0; b < nxt; ++b) wx[b] = static_cast<T>(weight(fir->v, fw, tx.tap[b]));
+      for (size_t a = 0; a < ty.tap.size(); ++a) wy[a] = static_cast<T>(p.gain * weight(fir->u, fh, ty.tap[a]));
+      const int64_t work = (gx.H + Ho) * Wo * std::max<int64_t>(1, nxt / std::max<int64_t>(Wo, 1));
+      planes::for_each_plane(gx.N, gx.C, work, [&](int64_t n, int64_t c) {
+        const T* xi = xp + n * gx.sN + c * gx.sC;
+        T* yo = yp + n * gy.sN + c * gy.sC;
+        std::vector<T> tmp(static_cast<size_t>(gx.H * Wo)), acc(static_cast<size_t>(Wo));
+        for (int64_t iy = 0; iy < gx.H; ++iy) {
+          const T* row = xi + iy * gx.sH;
+          T* t = tmp.data() + iy * Wo;
+          for (int64_t ox = 0; ox < Wo; ++ox) {
+            T s = 0;
+            for (int64_t b = tx.begin[ox]; b < tx.begin[ox + 1]; ++b) s += wx[b] * row[xoff[b]];
+            t[ox] = s;
+          }
+        }
+        for (int64_t oy = 0; oy < Ho; ++oy) {
+          std::fill(acc.begin(), acc.end(), T(0));
+          for (int64_t a = ty.begin[oy]; a < ty.begin[oy + 1]; ++a) {
+            const T* t = tmp.data() + ty.src[a] * Wo;
+            const T wa = wy[a];
+            for (int64_t ox = 0; ox < Wo; ++ox) acc[ox] += wa * t[ox];
+          }
+          T* yrow = yo + oy * gy.sH;
+          for (int64_t ox = 0; ox < Wo; ++ox) yrow[ox * gy.sW] = acc[ox];
+        }
+      });
+      return;
+    }
+    // General 2-D filter: per filter row, the weight of every x tap, so the inner loop reads two flat arrays.
+    std::vector<T> wx(static_cast<size_t>(fh * nxt));
+    for (int64_t b = 0; b < nxt; ++b)
+      for (int64_t i = 0; i < fh; ++i) {
+        const int64_t j = tx.tap[b];
+        const double fij = p.flip_filter ? fir->w[i * fw + j] : fir->w[(fh - 1 - i) * fw + (fw - 1 - j)];
+        wx[i * nxt + b] = static_cast<T>(p.gain * fij);
+      }
+    const int64_t work = static_cast<int64_t>(ty.tap.size()) * nxt;
     planes::for_each_plane(gx.N, gx.C, work, [&](int64_t n, int64_t c) {
       const T* xi = xp + n * gx.sN + c * gx.sC;
       T* yo = yp + n * gy.sN + c * gy.sC;
-      for (int64_t oy = 0; oy < Ho; ++oy)
-        for (int64_t ox = 0; ox < Wo; ++ox) {
-          T acc = 0;
-          for (int64_t a = ty.begin[oy]; a < ty.begin[oy + 1]; ++a) {
-            const T* row = xi + ty.src[a] * gx.sH;
-            const T* wrow = w.data() + ty.tap[a] * fw;
-            for (int64_t b = tx.begin[ox]; b < tx.begin[ox + 1]; ++b) acc += wrow[tx.tap[b]] * row[tx.src[b] * gx.sW];
+      std::vector<T> acc(static_cast<size_t>(Wo));
+      for (int64_t oy = 0; oy < Ho; ++oy) {
+        std::fill(acc.begin(), acc.end(), T(0));
+        for (int64_t a = ty.begin[oy]; a < ty.begin[oy + 1]; ++a) {
+          const T* row = xi + ty.src[a] * gx.sH;
+          const T* wk = wx.data() + ty.tap[a] * nxt;
+          for (int64_t ox = 0; ox < Wo; ++ox) {
+            T s = 0;
+            for (int64_t b = tx.begin[ox]; b < tx.begin[ox + 1]; ++b) s += wk[b] * row[xoff[b]];
+            acc[ox] += s;
           }
-          yo[oy * gy.sH + ox * gy.sW] = acc;
         }
+        T* yrow = yo + oy * gy.sH;
+        for (int64_t ox = 0; ox < Wo; ++ox) yrow[ox * gy.sW] = acc[ox];
+      }
     });
   });
   // The adjoint (as StyleGAN2-ADA's _upfirdn2d_cuda backward): up and down swapped, the filter flipped back,
