@@ -89,17 +89,23 @@ Tensor transpose(const Tensor& x, int64_t a, int64_t b) {
 Tensor unsqueeze(const Tensor& x, int64_t axis) {
   HF_CHECK(axis >= -(x.dim() + 1) && axis <= x.dim(), "unsqueeze: axis ", axis, " out of range for ", x.describe());
   if (axis < 0) axis += x.dim() + 1;
-  Shape s = x.shape();
+  // Always a view (even of a non-contiguous x): a size-1 axis needs no data movement.
+  Shape s = x.shape(), st = x.strides();
   s.insert(s.begin() + axis, 1);
-  return reshape(x, s);
+  st.insert(st.begin() + axis, axis < x.dim() ? x.strides()[axis] * x.shape()[axis] : 1);
+  Tensor y = Tensor::make_view(x.storage(), x.offset(), s, st, x.dtype());
+  return record("unsqueeze", {x}, y, {}, [axis](const BackwardContext& c) { return Tensors{squeeze(c.grad(), axis)}; });
 }
 
 Tensor squeeze(const Tensor& x, int64_t axis) {
+  HF_CHECK(x.dim() > 0, "squeeze: cannot squeeze a 0-d tensor ", x.describe());
   int64_t a = wrap_axis(axis, x.dim(), "squeeze");
   HF_CHECK(x.shape()[a] == 1, "squeeze: axis ", axis, " of ", x.describe(), " has size ", x.shape()[a], ", not 1");
-  Shape s = x.shape();
+  Shape s = x.shape(), st = x.strides();
   s.erase(s.begin() + a);
-  return reshape(x, s);
+  st.erase(st.begin() + a);
+  Tensor y = Tensor::make_view(x.storage(), x.offset(), s, st, x.dtype());
+  return record("squeeze", {x}, y, {}, [a](const BackwardContext& c) { return Tensors{unsqueeze(c.grad(), a)}; });
 }
 
 namespace {
