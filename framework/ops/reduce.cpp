@@ -1,11 +1,13 @@
 #include "framework/ops/reduce.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "framework/autograd/node.h"
 #include "framework/core/threads.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/broadcast.h"
+#include "framework/ops/index.h"
 #include "framework/ops/kernels.h"
 #include "framework/ops/shape.h"
 
@@ -112,5 +114,49 @@ Tensor mean(const Tensor& x, const std::vector<int64_t>& axes_in, bool keepdim) 
 }
 
 Tensor mean(const Tensor& x) { return mean(x, {}, false); }
+
+Tensor max(const Tensor& x, const std::vector<int64_t>& axes_in, bool keepdim) {
+  HF_CHECK(x.defined(), "max: undefined input");
+  std::vector<int64_t> axes = normalize_axes(axes_in, x.dim(), "max");
+  int64_t R = 1;
+  for (int64_t a : axes) R *= x.shape()[a];
+  HF_CHECK(R > 0, "max: reducing ", x.describe(), " over an empty axis");
+  Shape out_shape = reduced_shape(x.shape(), axes, keepdim);
+  const int64_t K = shape_numel(out_shape);
+  // Reduced axes last as one [K, R] block; the value is a gather of each row's first maximum, so the
+  // gradient is scatter_add(zeros, 1, argmax, g) (gather's backward) routed back through reshape/permute.
+  std::vector<int64_t> perm;
+  for (int64_t i = 0; i < x.dim(); ++i)
+    if (std::find(axes.begin(), axes.end(), i) == axes.end()) perm.push_back(i);
+  for (int64_t a : axes) perm.push_back(a);
+  Tensor block = reshape(contiguous(permute(x, perm)), {K, R});
+  Tensor argmax = Tensor::empty({K, 1}, DType::i64);
+  dispatch_float(x.dtype(), "max", [&]<typename T>() {
+    const T* p = block.data<T>();
+    int64_t* ip = argmax.data<int64_t>();
+    parallel_for(K, [&](int64_t k) {
+      const T* row = p + k * R;
+      int64_t best = 0;
+      // NaN wins (and the first NaN stays), as in torch.
+      for (int64_t r = 1; r < R && !std::isnan(row[best]); ++r)
+        if (row[r] > row[best] || std::isnan(row[r])) best = r;
+      ip[k] = best;
+    }, K * R >= (1 << 15));
+  });
+  return reshape(gather(block, 1, argmax), out_shape);
+}
+
+Tensor max(const Tensor& x) { return max(x, {}, false); }
+
+Tensor var(const Tensor& x, const std::vector<int64_t>& axes_in, bool keepdim, int64_t correction) {
+  HF_CHECK(x.defined(), "var: undefined input");
+  std::vector<int64_t> axes = normalize_axes(axes_in, x.dim(), "var");
+  int64_t n = 1;
+  for (int64_t a : axes) n *= x.shape()[a];
+  HF_CHECK(n - correction > 0, "var: ", n, " elements per group of ", x.describe(), " leave no degrees of freedom",
+           " with correction ", correction);
+  Tensor d = sub(x, mean(x, axes, /*keepdim=*/true));
+  return mul(sum(mul(d, d), axes, keepdim), 1.0 / static_cast<double>(n - correction));
+}
 
 }  // namespace hf
