@@ -69,7 +69,7 @@ Tensor Tensor::from_vector(const std::vector<T>& values, const Shape& shape) {
   HF_CHECK(static_cast<int64_t>(values.size()) == shape_numel(shape), "from_vector: ", values.size(),
            " values do not fill shape ", shape_str(shape));
   Tensor t = empty(shape, dtype_of<T>);
-  std::memcpy(t.raw_data(), values.data(), values.size() * sizeof(T));
+  if (!values.empty()) std::memcpy(t.raw_data(), values.data(), values.size() * sizeof(T));  // data() may be null
   return t;
 }
 template Tensor Tensor::from_vector<float>(const std::vector<float>&, const Shape&);
