@@ -1,6 +1,7 @@
 #include "framework/ops/index.h"
 
 #include <algorithm>
+#include <array>
 
 #include "framework/autograd/node.h"
 #include "framework/core/threads.h"

@@ -6,6 +6,7 @@
 #include "framework/autograd/grad_mode.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/broadcast.h"
+#include "framework/ops/matmul.h"
 #include "framework/ops/reduce.h"
 #include "framework/ops/shape.h"
 #include "tests/support/op_check.h"
@@ -130,6 +131,21 @@ TEST(ShapeSqueeze, UnsqueezeAndSqueeze) {
     Tensor u = unsqueeze(in[0], 0);
     return Tensors{squeeze(u * u, 0)};
   }, {test::uniform64({3}, 7)});
+}
+
+// squeeze/unsqueeze views of strided inputs keep working where strides of size-1 dims matter (matmul).
+TEST(ShapeSqueeze, StridedViewsFeedMatmul) {
+  Tensor m = iota64({3, 4});
+  Tensor col = select(m, 1, 1);  // [1, 5, 9], stride 4
+  Tensor row = select(m, 0, 2);  // [8, 9, 10, 11]
+  Tensor w = iota64({3, 2});     // [[0, 1], [2, 3], [4, 5]]
+  EXPECT_EQ(vals(matmul(col, w)), (V{46, 61}));
+  EXPECT_EQ(vals(matmul(unsqueeze(col, 0), w)), (V{46, 61}));
+  EXPECT_EQ(vals(matmul(transpose(w, 0, 1), unsqueeze(col, 1))), (V{46, 61}));
+  EXPECT_EQ(vals(matmul(unsqueeze(row, 0), transpose(m, 0, 1))), (V{62, 214, 366}));
+  test::expect_gradients("unsqueeze of strided into matmul", [](const Tensors& in) {
+    return Tensors{matmul(unsqueeze(select(in[0], 1, 0), 0), in[1])};
+  }, {test::uniform64({3, 2}, 20), test::uniform64({3, 2}, 21)});
 }
 
 TEST(ShapeSlice, StepsNegativeAndClamping) {
