@@ -98,11 +98,17 @@ std::vector<Tensor> Module::buffers() const {
   return out;
 }
 
-// Every name, tied ones included (torch's state_dict keeps both).
+// torch's order (each module's parameters, then its buffers, then its children) and every name, tied
+// ones included.
+void Module::collect_state(const std::string& prefix, StateDict& out) const {
+  for (const auto& [n, t] : params_) out.emplace_back(prefix + n, t);
+  for (const auto& [n, t] : buffers_) out.emplace_back(prefix + n, t);
+  for (const auto& [n, m] : children_) m->collect_state(prefix + n + ".", out);
+}
+
 StateDict Module::state_dict() const {
   StateDict out;
-  collect("", true, out);
-  collect("", false, out);
+  collect_state("", out);
   return out;
 }
 

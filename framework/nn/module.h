@@ -11,7 +11,8 @@
 namespace hf {
 
 using NamedTensors = std::vector<std::pair<std::string, Tensor>>;
-// Ordered name -> tensor pairs: parameters then buffers, as torch's state_dict().
+// Ordered name -> tensor pairs, as torch's state_dict(): each module's parameters, then its buffers, then
+// its children's entries.
 using StateDict = NamedTensors;
 
 // What load_state_dict did not load.
@@ -52,7 +53,7 @@ class Module {
   std::vector<Tensor> buffers() const;
   std::vector<std::pair<std::string, std::shared_ptr<Module>>> named_children() const { return children_; }
 
-  StateDict state_dict() const;  // parameters then buffers, dotted names, sharing storage with the module
+  StateDict state_dict() const;  // dotted names, torch's order; the tensors share storage with the module
   // Copies values (converting dtype) into the module's tensors under no-grad. strict: any missing,
   // unexpected or mis-shaped entry throws hf::Error listing all of them and nothing is loaded; otherwise
   // what matches is loaded and the rest reported.
@@ -68,6 +69,7 @@ class Module {
   void check_new_name(const std::string& name, const char* what) const;
   void add_child(const std::string& name, std::shared_ptr<Module> module);
   void collect(const std::string& prefix, bool params, NamedTensors& out) const;
+  void collect_state(const std::string& prefix, StateDict& out) const;
 
   NamedTensors params_;
   NamedTensors buffers_;
