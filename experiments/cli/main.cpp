@@ -11,8 +11,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"headforge: a C++ deep-learning engine for 3D-head texture generation"};
   app.require_subcommand(1);
-  hf::cli::register_demo(app);
   try {
+    hf::cli::register_demo(app);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help

@@ -127,6 +127,11 @@ void Optimizer::load_state(const SavedState& saved) {
       fresh[i].step = v;
     }
   }
+  // state() writes a step counter for every parameter: a missing one means a different parameter list.
+  for (size_t i = 0; i < params_.size(); ++i)
+    if (!keys.count(std::to_string(i) + ".step"))
+      problems.push_back("missing counter '" + std::to_string(i) + ".step' (parameter " + std::to_string(i) + " is " +
+                         params_[i].describe() + ")");
   double lr = lr_;
   for (const auto& [key, v] : saved.scalars) {
     if (key != "lr") {

@@ -38,7 +38,8 @@ class Optimizer {
   // Tensors "<param index>.<slot>" (e.g. "0.exp_avg"), counters "<param index>.step", scalar "lr".
   SavedState state() const;
   // Restores what state() gave (copied, so the source may be freed). Throws hf::Error naming every entry
-  // that does not fit these parameters or this optimiser, and then changes nothing.
+  // that does not fit these parameters or this optimiser (wrong index, slot or shape; a parameter without
+  // its step counter), and then changes nothing.
   void load_state(const SavedState& s);
 
  protected:

@@ -122,11 +122,23 @@ TEST(Adam, BadStateAndOptionsAreErrors) {
     ADD_FAILURE() << "expected hf::Error";
   } catch (const Error& e) {
     std::string m = e.what();
-    EXPECT_NE(m.find("4 problem(s)"), std::string::npos) << m;
+    EXPECT_NE(m.find("5 problem(s)"), std::string::npos) << m;
     EXPECT_NE(m.find("'0.exp_avg' is float64[4]"), std::string::npos) << m;
     EXPECT_NE(m.find("'3.exp_avg'"), std::string::npos) << m;
     EXPECT_NE(m.find("keeps no 'momentum_buffer'"), std::string::npos) << m;
     EXPECT_NE(m.find("'0.steps'"), std::string::npos) << m;
+    EXPECT_NE(m.find("missing counter '0.step'"), std::string::npos) << m;
+  }
+  // The state of a two-parameter optimiser does not fit a one-parameter one, nor the reverse.
+  Tensor q = make_param();
+  Adam two({p, q});
+  SavedState from_two = two.state(), from_one = adam.state();
+  EXPECT_THROW(adam.load_state(from_two), Error);  // unexpected counter '1.step'
+  try {
+    two.load_state(from_one);
+    ADD_FAILURE() << "expected hf::Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing counter '1.step'"), std::string::npos) << e.what();
   }
   EXPECT_THROW(Adam({p}, {.beta1 = 1.0}), Error);
   EXPECT_THROW(Adam({p}, {.lr = -1}), Error);
