@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "framework/autograd/engine.h"
+#include "framework/core/threads.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/pool.h"
 #include "framework/ops/reduce.h"
@@ -224,6 +225,27 @@ TEST(Pool, Errors) {
   expect_error([&] { max_pool2d_backward(g, idx, {1, 1, 2, 2}); }, "max_pool2d_backward: an index is outside");
   expect_error([&] { max_pool2d_backward(g, idx, {1, 2, 4, 4}); }, "max_pool2d_backward: input shape [1,2,4,4]");
   expect_error([&] { plane_gather(Tensor::zeros({1, 1, 2, 2}, DType::f64), idx); }, "plane_gather: an index is outside");
+}
+
+TEST(Pool, SameResultForAnyThreadCount) {
+  // Big enough to run in parallel: planes are split across threads, each plane summed by one thread.
+  Tensor x = test::uniform64({4, 8, 32, 32}, 13, -1, 1, false);
+  Tensor g = test::uniform64({4, 8, 32, 32}, 14, -1, 1, false);
+  Tensor idx = max_pool2d_with_indices(x, {3, 3}, {1, 1}, {1, 1}).second;
+  auto run = [&] {
+    return std::vector<std::vector<double>>{
+        avg_pool2d(x, 3, 1, 1, false).to_double_vector(),
+        avg_pool2d_backward(g, x.shape(), {3, 3}, {1, 1}, {1, 1}, false).to_double_vector(),
+        max_pool2d(channels_last(x), 3, 1, 1).to_double_vector(),
+        max_pool2d_backward(g, idx, x.shape()).to_double_vector()};
+  };
+  const int saved = num_threads();
+  set_num_threads(1);
+  auto one = run();
+  set_num_threads(4);
+  auto many = run();
+  set_num_threads(saved);
+  EXPECT_EQ(one, many);
 }
 
 }  // namespace hf

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "framework/autograd/engine.h"
+#include "framework/core/threads.h"
 #include "framework/core/rng.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/reduce.h"
@@ -415,6 +416,26 @@ TEST(Resample, Errors) {
   expect_error([&] { pixel_unshuffle(Tensor::zeros({1, 1, 3, 4}), 2); },
                "pixel_unshuffle: height and width of float32[1,1,3,4] are not divisible by the factor 2");
   expect_error([&] { pixel_unshuffle(x, 0); }, "pixel_unshuffle: downscale factor must be positive");
+}
+
+TEST(Resample, SameResultForAnyThreadCount) {
+  Tensor x = test::uniform64({2, 8, 32, 32}, 61, -1, 1, false);
+  Tensor g = test::uniform64({2, 8, 48, 48}, 62, -1, 1, false);
+  Tensor f4 = setup_filter({1, 3, 3, 1}, true, false, 1.0, std::nullopt, DType::f64);
+  Tensor fa = Tensor::from_values({1, 2, 3, 4, 5, 6}, {2, 3}, DType::f64);
+  auto run = [&] {
+    return std::vector<std::vector<double>>{upsample2d(x, f4).to_double_vector(),
+                                            upfirdn2d(x, fa, 2, 1, {1, 1, 1, 1}).to_double_vector(),
+                                            resize_bilinear_backward(g, x.shape()).to_double_vector(),
+                                            resize_nearest_backward(g, x.shape()).to_double_vector()};
+  };
+  const int saved = num_threads();
+  set_num_threads(1);
+  auto one = run();
+  set_num_threads(4);
+  auto many = run();
+  set_num_threads(saved);
+  EXPECT_EQ(one, many);
 }
 
 }  // namespace hf
