@@ -111,6 +111,13 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
   const Geom gy = planes::geom(y);
   const int64_t fh = fir->fh, fw = fir->fw;
   const int64_t nxt = static_cast<int64_t>(tx.tap.size());
+  // Work units are (n, block of channels): one channel of a plane at a time for NCHW; for channels-last (unit
+  // channel stride in and out) up to 32 channels at once, the innermost loops then running over contiguous
+  // channels. Either way every output element sums the same terms in the same order (the compiler may still fuse
+  // multiply-adds differently in the two instantiations, a last-bit difference).
+  const bool cl = gx.sC == 1 && gy.sC == 1 && gx.C > 1;
+  const int64_t cb = cl ? std::min<int64_t>(gx.C, 32) : 1;
+  const int64_t nblk = (gx.C + cb - 1) / cb;
   dispatch_float(x.dtype(), op, [&]<typename T>() {
     const T* xp = planes::cbase<T>(x);
     T* yp = planes::base<T>(y);
@@ -119,34 +126,44 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
     // Correlation weights: the filter flipped on both axes unless flip_filter (a true convolution), times gain.
     auto weight = [&](const std::vector<double>& f, int64_t n, int64_t i) { return p.flip_filter ? f[i] : f[n - 1 - i]; };
     if (fir->separable) {
-      // Two passes: along x into an [H, Wo] buffer, then along y a row at a time (the inner loop over ox is dense).
+      // Two passes: along x into an [H, Wo, channels] buffer, then along y a row at a time (dense inner loop).
       std::vector<T> wx(static_cast<size_t>(nxt)), wy(ty.tap.size());
       for (int64_t b = 0; b < nxt; ++b) wx[b] = static_cast<T>(weight(fir->v, fw, tx.tap[b]));
       for (size_t a = 0; a < ty.tap.size(); ++a) wy[a] = static_cast<T>(p.gain * weight(fir->u, fh, ty.tap[a]));
-      const int64_t work = (gx.H + Ho) * Wo * std::max<int64_t>(1, nxt / std::max<int64_t>(Wo, 1));
-      planes::for_each_plane(gx.N, gx.C, work, [&](int64_t n, int64_t c) {
-        const T* xi = xp + n * gx.sN + c * gx.sC;
-        T* yo = yp + n * gy.sN + c * gy.sC;
-        std::vector<T> tmp(static_cast<size_t>(gx.H * Wo)), acc(static_cast<size_t>(Wo));
+      const int64_t work = cb * (gx.H + Ho) * Wo * std::max<int64_t>(1, nxt / std::max<int64_t>(Wo, 1));
+      auto unit = [&]<bool kCL>(int64_t n, int64_t blk) {
+        const int64_t c0 = blk * cb, cw = kCL ? std::min(cb, gx.C - c0) : 1;
+        const int64_t sxc = kCL ? 1 : gx.sC, syc = kCL ? 1 : gy.sC;
+        const T* xi = xp + n * gx.sN + c0 * sxc;
+        T* yo = yp + n * gy.sN + c0 * syc;
+        std::vector<T> tmp(static_cast<size_t>(gx.H * Wo * cw)), acc(static_cast<size_t>(Wo * cw));
         for (int64_t iy = 0; iy < gx.H; ++iy) {
           const T* row = xi + iy * gx.sH;
-          T* t = tmp.data() + iy * Wo;
           for (int64_t ox = 0; ox < Wo; ++ox) {
-            T s = 0;
-            for (int64_t b = tx.begin[ox]; b < tx.begin[ox + 1]; ++b) s += wx[b] * row[xoff[b]];
-            t[ox] = s;
+            T* t = tmp.data() + (iy * Wo + ox) * cw;
+            for (int64_t k = 0; k < cw; ++k) t[k] = 0;
+            for (int64_t b = tx.begin[ox]; b < tx.begin[ox + 1]; ++b) {
+              const T wb = wx[b];
+              const T* px = row + xoff[b];
+              for (int64_t k = 0; k < cw; ++k) t[k] += wb * px[k * sxc];
+            }
           }
         }
         for (int64_t oy = 0; oy < Ho; ++oy) {
           std::fill(acc.begin(), acc.end(), T(0));
           for (int64_t a = ty.begin[oy]; a < ty.begin[oy + 1]; ++a) {
-            const T* t = tmp.data() + ty.src[a] * Wo;
+            const T* t = tmp.data() + ty.src[a] * Wo * cw;
             const T wa = wy[a];
-            for (int64_t ox = 0; ox < Wo; ++ox) acc[ox] += wa * t[ox];
+            for (int64_t i = 0; i < Wo * cw; ++i) acc[i] += wa * t[i];
           }
           T* yrow = yo + oy * gy.sH;
-          for (int64_t ox = 0; ox < Wo; ++ox) yrow[ox * gy.sW] = acc[ox];
+          for (int64_t ox = 0; ox < Wo; ++ox)
+            for (int64_t k = 0; k < cw; ++k) yrow[ox * gy.sW + k * syc] = acc[ox * cw + k];
         }
+      };
+      planes::for_each_plane(gx.N, nblk, work, [&](int64_t n, int64_t blk) {
+        if (cl) unit.template operator()<true>(n, blk);
+        else unit.template operator()<false>(n, blk);
       });
       return;
     }
@@ -158,25 +175,35 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
         const double fij = p.flip_filter ? fir->w[i * fw + j] : fir->w[(fh - 1 - i) * fw + (fw - 1 - j)];
         wx[i * nxt + b] = static_cast<T>(p.gain * fij);
       }
-    const int64_t work = static_cast<int64_t>(ty.tap.size()) * nxt;
-    planes::for_each_plane(gx.N, gx.C, work, [&](int64_t n, int64_t c) {
-      const T* xi = xp + n * gx.sN + c * gx.sC;
-      T* yo = yp + n * gy.sN + c * gy.sC;
-      std::vector<T> acc(static_cast<size_t>(Wo));
+    const int64_t work = cb * static_cast<int64_t>(ty.tap.size()) * nxt;
+    auto unit = [&]<bool kCL>(int64_t n, int64_t blk) {
+      const int64_t c0 = blk * cb, cw = kCL ? std::min(cb, gx.C - c0) : 1;
+      const int64_t sxc = kCL ? 1 : gx.sC, syc = kCL ? 1 : gy.sC;
+      const T* xi = xp + n * gx.sN + c0 * sxc;
+      T* yo = yp + n * gy.sN + c0 * syc;
+      std::vector<T> acc(static_cast<size_t>(Wo * cw));
       for (int64_t oy = 0; oy < Ho; ++oy) {
         std::fill(acc.begin(), acc.end(), T(0));
         for (int64_t a = ty.begin[oy]; a < ty.begin[oy + 1]; ++a) {
           const T* row = xi + ty.src[a] * gx.sH;
           const T* wk = wx.data() + ty.tap[a] * nxt;
           for (int64_t ox = 0; ox < Wo; ++ox) {
-            T s = 0;
-            for (int64_t b = tx.begin[ox]; b < tx.begin[ox + 1]; ++b) s += wk[b] * row[xoff[b]];
-            acc[ox] += s;
+            T* ac = acc.data() + ox * cw;
+            for (int64_t b = tx.begin[ox]; b < tx.begin[ox + 1]; ++b) {
+              const T wb = wk[b];
+              const T* px = row + xoff[b];
+              for (int64_t k = 0; k < cw; ++k) ac[k] += wb * px[k * sxc];
+            }
           }
         }
         T* yrow = yo + oy * gy.sH;
-        for (int64_t ox = 0; ox < Wo; ++ox) yrow[ox * gy.sW] = acc[ox];
+        for (int64_t ox = 0; ox < Wo; ++ox)
+          for (int64_t k = 0; k < cw; ++k) yrow[ox * gy.sW + k * syc] = acc[ox * cw + k];
       }
+    };
+    planes::for_each_plane(gx.N, nblk, work, [&](int64_t n, int64_t blk) {
+      if (cl) unit.template operator()<true>(n, blk);
+      else unit.template operator()<false>(n, blk);
     });
   });
   // The adjoint (as StyleGAN2-ADA's _upfirdn2d_cuda backward): up and down swapped, the filter flipped back,

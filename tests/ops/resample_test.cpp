@@ -233,7 +233,13 @@ TEST(Resample, Upfirdn2dGradientsAndAdjoint) {
   Tensor xd = test::uniform64({2, 3, 4, 5}, 23, -1, 1, false);
   Tensor a = upsample2d(xd, f4), b = upsample2d(channels_last(xd), f4);
   EXPECT_TRUE(is_channels_last(b));
-  expect_values(b, a.to_double_vector());
+  expect_values(b, a.to_double_vector(), 1e-14);  // the compiler may fuse multiply-adds differently per layout
+  // The general 2-D kernel too, with more channels than one channel block.
+  Tensor xw = test::uniform64({2, 37, 4, 5}, 24, -1, 1, false);
+  Tensor c = upfirdn2d(xw, fa, 2, 1, {1, 2, 0, 3}), d = upfirdn2d(channels_last(xw), fa, 2, 1, {1, 2, 0, 3});
+  EXPECT_TRUE(is_channels_last(d));
+  expect_values(d, c.to_double_vector(), 0);
+  expect_values(downsample2d(channels_last(xw), f4), downsample2d(xw, f4).to_double_vector(), 1e-14);
   test::expect_gradients("upfirdn2d channels-last",
                          [f4](const Tensors& in) { return Tensors{downsample2d(channels_last(in[0]), f4)}; }, {x});
 }
