@@ -71,4 +71,22 @@ void for_each_plane(int64_t N, int64_t C, int64_t work_per_plane, Body&& body) {
   parallel_for(N * C, [&](int64_t p) { body(p / C, p % C); }, N * C * work_per_plane >= (1 << 15));
 }
 
+inline constexpr int64_t kChannelBlock = 32;
+
+// Work in units of (n, block of channels): for NCHW-like strides one channel (a plane) at a time; when both `in`
+// and `out` have unit channel stride (channels-last), up to kChannelBlock contiguous channels at once, so a kernel's
+// innermost loop can run over them. Calls body.template operator()<kChannelsLast>(n, c0, count); with
+// kChannelsLast false, count is 1. Every unit writes its own channels only (race-free).
+template <typename Body>
+void for_each_channel_block(const Geom& in, const Geom& out, int64_t work_per_channel, Body&& body) {
+  const bool cl = in.sC == 1 && out.sC == 1 && in.C > 1;
+  const int64_t cb = cl ? std::min<int64_t>(in.C, kChannelBlock) : 1;
+  const int64_t nblk = (in.C + cb - 1) / cb;
+  for_each_plane(in.N, nblk, work_per_channel * cb, [&](int64_t n, int64_t blk) {
+    const int64_t c0 = blk * cb;
+    if (cl) body.template operator()<true>(n, c0, std::min(cb, in.C - c0));
+    else body.template operator()<false>(n, c0, int64_t{1});
+  });
+}
+
 }  // namespace hf::planes

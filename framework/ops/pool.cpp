@@ -95,17 +95,25 @@ Tensor avg_pool2d(const Tensor& x, std::array<int64_t, 2> kernel, std::array<int
   dispatch_float(x.dtype(), "avg_pool2d", [&]<typename T>() {
     const T* xp = planes::cbase<T>(x);
     T* yp = planes::base<T>(y);
-    planes::for_each_plane(gx.N, gx.C, pg.Ho * pg.Wo * pg.kh * pg.kw, [&](int64_t n, int64_t c) {
-      const T* xi = xp + n * gx.sN + c * gx.sC;
-      T* yo = yp + n * gy.sN + c * gy.sC;
+    const int64_t work = pg.Ho * pg.Wo * pg.kh * pg.kw;
+    planes::for_each_channel_block(gx, gy, work, [&]<bool kCL>(int64_t n, int64_t c0, int64_t count) {
+      const int64_t cw = kCL ? count : 1, sxc = kCL ? 1 : gx.sC, syc = kCL ? 1 : gy.sC;
+      const T* xi = xp + n * gx.sN + c0 * sxc;
+      T* yo = yp + n * gy.sN + c0 * syc;
+      double s[planes::kChannelBlock];  // one sum per channel of the block
       for (int64_t oh = 0; oh < pg.Ho; ++oh) {
         const Win& a = pg.wh[oh];
         for (int64_t ow = 0; ow < pg.Wo; ++ow) {
           const Win& b = pg.ww[ow];
-          double s = 0;
+          for (int64_t k = 0; k < cw; ++k) s[k] = 0;
           for (int64_t ih = a.lo; ih < a.hi; ++ih)
-            for (int64_t iw = b.lo; iw < b.hi; ++iw) s += xi[ih * gx.sH + iw * gx.sW];
-          yo[oh * gy.sH + ow * gy.sW] = static_cast<T>(s / static_cast<double>(avg_divisor(a, b, count_include_pad)));
+            for (int64_t iw = b.lo; iw < b.hi; ++iw) {
+              const T* px = xi + ih * gx.sH + iw * gx.sW;
+              for (int64_t k = 0; k < cw; ++k) s[k] += px[k * sxc];
+            }
+          const double div = static_cast<double>(avg_divisor(a, b, count_include_pad));
+          T* o = yo + oh * gy.sH + ow * gy.sW;
+          for (int64_t k = 0; k < cw; ++k) o[k * syc] = static_cast<T>(s[k] / div);
         }
       }
     });
@@ -136,16 +144,24 @@ Tensor avg_pool2d_backward(const Tensor& g, const Shape& input_shape, std::array
   dispatch_float(g.dtype(), "avg_pool2d_backward", [&]<typename T>() {
     const T* gp = planes::cbase<T>(g);
     T* op = planes::base<T>(gx);
-    planes::for_each_plane(gg.N, gg.C, pg.Ho * pg.Wo * pg.kh * pg.kw, [&](int64_t n, int64_t c) {
-      const T* gi = gp + n * gg.sN + c * gg.sC;
-      T* oi = op + n * go.sN + c * go.sC;
+    const int64_t work = pg.Ho * pg.Wo * pg.kh * pg.kw;
+    planes::for_each_channel_block(gg, go, work, [&]<bool kCL>(int64_t n, int64_t c0, int64_t count) {
+      const int64_t cw = kCL ? count : 1, sgc = kCL ? 1 : gg.sC, soc = kCL ? 1 : go.sC;
+      const T* gi = gp + n * gg.sN + c0 * sgc;
+      T* oi = op + n * go.sN + c0 * soc;
+      T v[planes::kChannelBlock];  // g / divisor per channel of the block
       for (int64_t oh = 0; oh < pg.Ho; ++oh) {
         const Win& a = pg.wh[oh];
         for (int64_t ow = 0; ow < pg.Wo; ++ow) {
           const Win& b = pg.ww[ow];
-          const T v = gi[oh * gg.sH + ow * gg.sW] / static_cast<T>(avg_divisor(a, b, count_include_pad));
+          const T div = static_cast<T>(avg_divisor(a, b, count_include_pad));
+          const T* g = gi + oh * gg.sH + ow * gg.sW;
+          for (int64_t k = 0; k < cw; ++k) v[k] = g[k * sgc] / div;
           for (int64_t ih = a.lo; ih < a.hi; ++ih)
-            for (int64_t iw = b.lo; iw < b.hi; ++iw) oi[ih * go.sH + iw * go.sW] += v;
+            for (int64_t iw = b.lo; iw < b.hi; ++iw) {
+              T* o = oi + ih * go.sH + iw * go.sW;
+              for (int64_t k = 0; k < cw; ++k) o[k * soc] += v[k];
+            }
         }
       }
     });
@@ -172,27 +188,39 @@ std::pair<Tensor, Tensor> max_pool2d_with_indices(const Tensor& x, std::array<in
     const T* xp = planes::cbase<T>(x);
     T* yp = planes::base<T>(y);
     int64_t* ip = planes::base<int64_t>(idx);
-    planes::for_each_plane(gx.N, gx.C, pg.Ho * pg.Wo * pg.kh * pg.kw, [&](int64_t n, int64_t c) {
-      const T* xi = xp + n * gx.sN + c * gx.sC;
-      T* yo = yp + n * gy.sN + c * gy.sC;
-      int64_t* io = ip + n * gi.sN + c * gi.sC;
+    // y and idx were made with the same strides, so idx has unit channel stride whenever y has.
+    const int64_t work = pg.Ho * pg.Wo * pg.kh * pg.kw;
+    planes::for_each_channel_block(gx, gy, work, [&]<bool kCL>(int64_t n, int64_t c0, int64_t count) {
+      const int64_t cw = kCL ? count : 1, sxc = kCL ? 1 : gx.sC, syc = kCL ? 1 : gy.sC, sic = kCL ? 1 : gi.sC;
+      const T* xi = xp + n * gx.sN + c0 * sxc;
+      T* yo = yp + n * gy.sN + c0 * syc;
+      int64_t* io = ip + n * gi.sN + c0 * sic;
+      T best[planes::kChannelBlock];
+      int64_t at[planes::kChannelBlock];
       for (int64_t oh = 0; oh < pg.Ho; ++oh) {
         const Win& a = pg.wh[oh];
         for (int64_t ow = 0; ow < pg.Wo; ++ow) {
           const Win& b = pg.ww[ow];
           // As torch: start at -inf on the window's first element; a strictly larger value or a NaN takes over.
-          T best = -std::numeric_limits<T>::infinity();
-          int64_t at = a.lo * gx.W + b.lo;
+          for (int64_t k = 0; k < cw; ++k) {
+            best[k] = -std::numeric_limits<T>::infinity();
+            at[k] = a.lo * gx.W + b.lo;
+          }
           for (int64_t ih = a.lo; ih < a.hi; ++ih)
             for (int64_t iw = b.lo; iw < b.hi; ++iw) {
-              const T v = xi[ih * gx.sH + iw * gx.sW];
-              if (v > best || std::isnan(v)) {
-                best = v;
-                at = ih * gx.W + iw;
+              const T* px = xi + ih * gx.sH + iw * gx.sW;
+              const int64_t here = ih * gx.W + iw;
+              for (int64_t k = 0; k < cw; ++k) {
+                const T v = px[k * sxc];
+                const bool take = v > best[k] || v != v;  // v != v: NaN
+                best[k] = take ? v : best[k];
+                at[k] = take ? here : at[k];
               }
             }
-          yo[oh * gy.sH + ow * gy.sW] = best;
-          io[oh * gi.sH + ow * gi.sW] = at;
+          for (int64_t k = 0; k < cw; ++k) {
+            yo[oh * gy.sH + ow * gy.sW + k * syc] = best[k];
+            io[oh * gi.sH + ow * gi.sW + k * sic] = at[k];
+          }
         }
       }
     });

@@ -111,13 +111,8 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
   const Geom gy = planes::geom(y);
   const int64_t fh = fir->fh, fw = fir->fw;
   const int64_t nxt = static_cast<int64_t>(tx.tap.size());
-  // Work units are (n, block of channels): one channel of a plane at a time for NCHW; for channels-last (unit
-  // channel stride in and out) up to 32 channels at once, the innermost loops then running over contiguous
-  // channels. Either way every output element sums the same terms in the same order (the compiler may still fuse
-  // multiply-adds differently in the two instantiations, a last-bit difference).
-  const bool cl = gx.sC == 1 && gy.sC == 1 && gx.C > 1;
-  const int64_t cb = cl ? std::min<int64_t>(gx.C, 32) : 1;
-  const int64_t nblk = (gx.C + cb - 1) / cb;
+  // Work runs in channel blocks (planes::for_each_channel_block): every output element sums the same terms in the
+  // same order for either layout (the compiler may still fuse multiply-adds differently, a last-bit difference).
   dispatch_float(x.dtype(), op, [&]<typename T>() {
     const T* xp = planes::cbase<T>(x);
     T* yp = planes::base<T>(y);
@@ -130,9 +125,9 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
       std::vector<T> wx(static_cast<size_t>(nxt)), wy(ty.tap.size());
       for (int64_t b = 0; b < nxt; ++b) wx[b] = static_cast<T>(weight(fir->v, fw, tx.tap[b]));
       for (size_t a = 0; a < ty.tap.size(); ++a) wy[a] = static_cast<T>(p.gain * weight(fir->u, fh, ty.tap[a]));
-      const int64_t work = cb * (gx.H + Ho) * Wo * std::max<int64_t>(1, nxt / std::max<int64_t>(Wo, 1));
-      auto unit = [&]<bool kCL>(int64_t n, int64_t blk) {
-        const int64_t c0 = blk * cb, cw = kCL ? std::min(cb, gx.C - c0) : 1;
+      const int64_t work = (gx.H + Ho) * Wo * std::max<int64_t>(1, nxt / std::max<int64_t>(Wo, 1));
+      planes::for_each_channel_block(gx, gy, work, [&]<bool kCL>(int64_t n, int64_t c0, int64_t count) {
+        const int64_t cw = kCL ? count : 1;
         const int64_t sxc = kCL ? 1 : gx.sC, syc = kCL ? 1 : gy.sC;
         const T* xi = xp + n * gx.sN + c0 * sxc;
         T* yo = yp + n * gy.sN + c0 * syc;
@@ -160,10 +155,6 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
           for (int64_t ox = 0; ox < Wo; ++ox)
             for (int64_t k = 0; k < cw; ++k) yrow[ox * gy.sW + k * syc] = acc[ox * cw + k];
         }
-      };
-      planes::for_each_plane(gx.N, nblk, work, [&](int64_t n, int64_t blk) {
-        if (cl) unit.template operator()<true>(n, blk);
-        else unit.template operator()<false>(n, blk);
       });
       return;
     }
@@ -175,9 +166,9 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
         const double fij = p.flip_filter ? fir->w[i * fw + j] : fir->w[(fh - 1 - i) * fw + (fw - 1 - j)];
         wx[i * nxt + b] = static_cast<T>(p.gain * fij);
       }
-    const int64_t work = cb * static_cast<int64_t>(ty.tap.size()) * nxt;
-    auto unit = [&]<bool kCL>(int64_t n, int64_t blk) {
-      const int64_t c0 = blk * cb, cw = kCL ? std::min(cb, gx.C - c0) : 1;
+    const int64_t work = static_cast<int64_t>(ty.tap.size()) * nxt;
+    planes::for_each_channel_block(gx, gy, work, [&]<bool kCL>(int64_t n, int64_t c0, int64_t count) {
+      const int64_t cw = kCL ? count : 1;
       const int64_t sxc = kCL ? 1 : gx.sC, syc = kCL ? 1 : gy.sC;
       const T* xi = xp + n * gx.sN + c0 * sxc;
       T* yo = yp + n * gy.sN + c0 * syc;
@@ -200,10 +191,6 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
         for (int64_t ox = 0; ox < Wo; ++ox)
           for (int64_t k = 0; k < cw; ++k) yrow[ox * gy.sW + k * syc] = acc[ox * cw + k];
       }
-    };
-    planes::for_each_plane(gx.N, nblk, work, [&](int64_t n, int64_t blk) {
-      if (cl) unit.template operator()<true>(n, blk);
-      else unit.template operator()<false>(n, blk);
     });
   });
   // The adjoint (as StyleGAN2-ADA's _upfirdn2d_cuda backward): up and down swapped, the filter flipped back,
@@ -371,11 +358,16 @@ Tensor resize_nearest(const Tensor& x, int64_t out_h, int64_t out_w) {
   dispatch_float(x.dtype(), "resize_nearest", [&]<typename T>() {
     const T* xp = planes::cbase<T>(x);
     T* yp = planes::base<T>(y);
-    planes::for_each_plane(gx.N, gx.C, out_h * out_w, [&](int64_t n, int64_t c) {
-      const T* xi = xp + n * gx.sN + c * gx.sC;
-      T* yo = yp + n * gy.sN + c * gy.sC;
+    planes::for_each_channel_block(gx, gy, out_h * out_w, [&]<bool kCL>(int64_t n, int64_t c0, int64_t count) {
+      const int64_t cw = kCL ? count : 1, sxc = kCL ? 1 : gx.sC, syc = kCL ? 1 : gy.sC;
+      const T* xi = xp + n * gx.sN + c0 * sxc;
+      T* yo = yp + n * gy.sN + c0 * syc;
       for (int64_t oh = 0; oh < out_h; ++oh)
-        for (int64_t ow = 0; ow < out_w; ++ow) yo[oh * gy.sH + ow * gy.sW] = xi[sh[oh] * gx.sH + sw[ow] * gx.sW];
+        for (int64_t ow = 0; ow < out_w; ++ow) {
+          const T* src = xi + sh[oh] * gx.sH + sw[ow] * gx.sW;
+          T* o = yo + oh * gy.sH + ow * gy.sW;
+          for (int64_t k = 0; k < cw; ++k) o[k * syc] = src[k * sxc];
+        }
     });
   });
   Shape in_shape = x.shape();
@@ -393,11 +385,16 @@ Tensor resize_nearest_backward(const Tensor& g, const Shape& input_shape) {
   dispatch_float(g.dtype(), "resize_nearest_backward", [&]<typename T>() {
     const T* gp = planes::cbase<T>(g);
     T* op = planes::base<T>(gx);
-    planes::for_each_plane(gg.N, gg.C, gg.H * gg.W, [&](int64_t n, int64_t c) {
-      const T* gi = gp + n * gg.sN + c * gg.sC;
-      T* oi = op + n * go.sN + c * go.sC;
+    planes::for_each_channel_block(gg, go, gg.H * gg.W, [&]<bool kCL>(int64_t n, int64_t c0, int64_t count) {
+      const int64_t cw = kCL ? count : 1, sgc = kCL ? 1 : gg.sC, soc = kCL ? 1 : go.sC;
+      const T* gi = gp + n * gg.sN + c0 * sgc;
+      T* oi = op + n * go.sN + c0 * soc;
       for (int64_t oh = 0; oh < gg.H; ++oh)
-        for (int64_t ow = 0; ow < gg.W; ++ow) oi[sh[oh] * go.sH + sw[ow] * go.sW] += gi[oh * gg.sH + ow * gg.sW];
+        for (int64_t ow = 0; ow < gg.W; ++ow) {
+          const T* g = gi + oh * gg.sH + ow * gg.sW;
+          T* o = oi + sh[oh] * go.sH + sw[ow] * go.sW;
+          for (int64_t k = 0; k < cw; ++k) o[k * soc] += g[k * sgc];
+        }
     });
   });
   const int64_t out_h = gg.H, out_w = gg.W;
@@ -417,16 +414,23 @@ Tensor resize_bilinear(const Tensor& x, int64_t out_h, int64_t out_w) {
     const Linear<T> lh = linear_axis<T>(out_h, gx.H), lw = linear_axis<T>(out_w, gx.W);
     const T* xp = planes::cbase<T>(x);
     T* yp = planes::base<T>(y);
-    planes::for_each_plane(gx.N, gx.C, 4 * out_h * out_w, [&](int64_t n, int64_t c) {
-      const T* xi = xp + n * gx.sN + c * gx.sC;
-      T* yo = yp + n * gy.sN + c * gy.sC;
+    planes::for_each_channel_block(gx, gy, 4 * out_h * out_w, [&]<bool kCL>(int64_t n, int64_t c0, int64_t count) {
+      const int64_t cw = kCL ? count : 1, sxc = kCL ? 1 : gx.sC, syc = kCL ? 1 : gy.sC;
+      const T* xi = xp + n * gx.sN + c0 * sxc;
+      T* yo = yp + n * gy.sN + c0 * syc;
       for (int64_t oh = 0; oh < out_h; ++oh) {
         const T* r0 = xi + lh.i0[oh] * gx.sH;
         const T* r1 = xi + lh.i1[oh] * gx.sH;
+        const T h0 = lh.l0[oh], h1 = lh.l1[oh];
         for (int64_t ow = 0; ow < out_w; ++ow) {
-          const int64_t a = lw.i0[ow] * gx.sW, b = lw.i1[ow] * gx.sW;
-          yo[oh * gy.sH + ow * gy.sW] = (r0[a] * lw.l0[ow] + r0[b] * lw.l1[ow]) * lh.l0[oh] +
-                                        (r1[a] * lw.l0[ow] + r1[b] * lw.l1[ow]) * lh.l1[oh];
+          const T* p00 = r0 + lw.i0[ow] * gx.sW;
+          const T* p01 = r0 + lw.i1[ow] * gx.sW;
+          const T* p10 = r1 + lw.i0[ow] * gx.sW;
+          const T* p11 = r1 + lw.i1[ow] * gx.sW;
+          const T w0 = lw.l0[ow], w1 = lw.l1[ow];
+          T* o = yo + oh * gy.sH + ow * gy.sW;
+          for (int64_t k = 0; k < cw; ++k)
+            o[k * syc] = (p00[k * sxc] * w0 + p01[k * sxc] * w1) * h0 + (p10[k * sxc] * w0 + p11[k * sxc] * w1) * h1;
         }
       }
     });
@@ -446,20 +450,28 @@ Tensor resize_bilinear_backward(const Tensor& g, const Shape& input_shape) {
     const Linear<T> lh = linear_axis<T>(gg.H, go.H), lw = linear_axis<T>(gg.W, go.W);
     const T* gp = planes::cbase<T>(g);
     T* op = planes::base<T>(gx);
-    planes::for_each_plane(gg.N, gg.C, 4 * gg.H * gg.W, [&](int64_t n, int64_t c) {
-      const T* gi = gp + n * gg.sN + c * gg.sC;
-      T* oi = op + n * go.sN + c * go.sC;
+    planes::for_each_channel_block(gg, go, 4 * gg.H * gg.W, [&]<bool kCL>(int64_t n, int64_t c0, int64_t count) {
+      const int64_t cw = kCL ? count : 1, sgc = kCL ? 1 : gg.sC, soc = kCL ? 1 : go.sC;
+      const T* gi = gp + n * gg.sN + c0 * sgc;
+      T* oi = op + n * go.sN + c0 * soc;
       for (int64_t oh = 0; oh < gg.H; ++oh) {
         T* r0 = oi + lh.i0[oh] * go.sH;
         T* r1 = oi + lh.i1[oh] * go.sH;
+        const T h0 = lh.l0[oh], h1 = lh.l1[oh];
         for (int64_t ow = 0; ow < gg.W; ++ow) {
-          const int64_t a = lw.i0[ow] * go.sW, b = lw.i1[ow] * go.sW;
-          const T v = gi[oh * gg.sH + ow * gg.sW];
-          const T v0 = v * lh.l0[oh], v1 = v * lh.l1[oh];
-          r0[a] += v0 * lw.l0[ow];
-          r0[b] += v0 * lw.l1[ow];
-          r1[a] += v1 * lw.l0[ow];
-          r1[b] += v1 * lw.l1[ow];
+          T* p00 = r0 + lw.i0[ow] * go.sW;
+          T* p01 = r0 + lw.i1[ow] * go.sW;
+          T* p10 = r1 + lw.i0[ow] * go.sW;
+          T* p11 = r1 + lw.i1[ow] * go.sW;
+          const T w0 = lw.l0[ow], w1 = lw.l1[ow];
+          const T* g = gi + oh * gg.sH + ow * gg.sW;
+          for (int64_t k = 0; k < cw; ++k) {
+            const T v0 = g[k * sgc] * h0, v1 = g[k * sgc] * h1;
+            p00[k * soc] += v0 * w0;
+            p01[k * soc] += v0 * w1;
+            p10[k * soc] += v1 * w0;
+            p11[k * soc] += v1 * w1;
+          }
         }
       }
     });

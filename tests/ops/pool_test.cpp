@@ -120,7 +120,7 @@ TEST(Pool, AvgAdjoint) {
 }
 
 TEST(Pool, AvgChannelsLast) {
-  Tensor x = test::uniform64({2, 3, 5, 4}, 5, -1, 1, false);
+  Tensor x = test::uniform64({2, 37, 5, 4}, 5, -1, 1, false);  // more channels than one channel block
   Tensor xc = channels_last(x);
   ASSERT_TRUE(is_channels_last(xc));
   Tensor a = avg_pool2d(x, 3, 2, 1, false, true), b = avg_pool2d(xc, 3, 2, 1, false, true);
@@ -195,7 +195,7 @@ TEST(Pool, MaxAdjointAndGradientRouting) {
 }
 
 TEST(Pool, MaxChannelsLast) {
-  Tensor x = test::uniform64({2, 3, 5, 4}, 11, -1, 1, false);
+  Tensor x = test::uniform64({2, 37, 5, 4}, 11, -1, 1, false);
   auto [a, ia] = max_pool2d_with_indices(x, {3, 3}, {2, 2}, {1, 1}, true);
   auto [b, ib] = max_pool2d_with_indices(channels_last(x), {3, 3}, {2, 2}, {1, 1}, true);
   EXPECT_TRUE(is_channels_last(b));

@@ -319,9 +319,14 @@ TEST(Resample, NearestGradientsAndAdjoint) {
                          [](const Tensors& in) { return Tensors{resize_nearest_backward(in[0], {2, 2, 3, 4})}; }, {g});
   test::expect_gradients("resize_nearest channels-last",
                          [](const Tensors& in) { return Tensors{resize_nearest(channels_last(in[0]), 5, 3)}; }, {x});
-  Tensor a = resize_nearest(x.detach(), 5, 7), b = resize_nearest(channels_last(x.detach()), 5, 7);
+  Tensor xw = test::uniform64({2, 37, 3, 4}, 34, -1, 1, false);  // more channels than one channel block
+  Tensor a = resize_nearest(xw, 5, 7), b = resize_nearest(channels_last(xw), 5, 7);
   EXPECT_TRUE(is_channels_last(b));
   expect_values(b, a.to_double_vector(), 0);
+  Tensor gw = test::uniform64({2, 37, 5, 7}, 35, -1, 1, false);
+  Tensor gb = resize_nearest_backward(channels_last(gw), xw.shape());
+  EXPECT_TRUE(is_channels_last(gb));
+  expect_values(gb, resize_nearest_backward(gw, xw.shape()).to_double_vector(), 0);
 }
 
 // --- bilinear ------------------------------------------------------------------------------------------
@@ -367,13 +372,14 @@ TEST(Resample, BilinearGradientsAndAdjoint) {
                          {g});
   test::expect_gradients("resize_bilinear channels-last",
                          [](const Tensors& in) { return Tensors{resize_bilinear(channels_last(in[0]), 5, 3)}; }, {x});
-  Tensor a = resize_bilinear(x.detach(), 5, 7), b = resize_bilinear(channels_last(x.detach()), 5, 7);
+  Tensor xw = test::uniform64({2, 37, 3, 4}, 45, -1, 1, false);  // more channels than one channel block
+  Tensor a = resize_bilinear(xw, 5, 7), b = resize_bilinear(channels_last(xw), 5, 7);
   EXPECT_TRUE(is_channels_last(b));
-  expect_values(b, a.to_double_vector());
-  Tensor gy = test::uniform64({2, 2, 5, 7}, 44, -1, 1, false);
-  Tensor gb = resize_bilinear_backward(channels_last(gy), {2, 2, 3, 4});
+  expect_values(b, a.to_double_vector(), 1e-14);  // the compiler may fuse multiply-adds differently per layout
+  Tensor gy = test::uniform64({2, 37, 5, 7}, 44, -1, 1, false);
+  Tensor gb = resize_bilinear_backward(channels_last(gy), xw.shape());
   EXPECT_TRUE(is_channels_last(gb));
-  expect_values(gb, resize_bilinear_backward(gy, {2, 2, 3, 4}).to_double_vector());
+  expect_values(gb, resize_bilinear_backward(gy, xw.shape()).to_double_vector(), 1e-14);
 }
 
 // --- pixel shuffle -------------------------------------------------------------------------------------
