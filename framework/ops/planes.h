@@ -76,11 +76,13 @@ inline constexpr int64_t kChannelBlock = 32;
 // Work in units of (n, block of channels): for NCHW-like strides one channel (a plane) at a time; when both `in`
 // and `out` have unit channel stride (channels-last), up to kChannelBlock contiguous channels at once, so a kernel's
 // innermost loop can run over them. Calls body.template operator()<kChannelsLast>(n, c0, count); with
-// kChannelsLast false, count is 1. Every unit writes its own channels only (race-free).
+// kChannelsLast false, count is 1. Every unit writes its own channels only (race-free). max_block (<= kChannelBlock)
+// bounds the block, for kernels whose scratch memory grows with it.
 template <typename Body>
-void for_each_channel_block(const Geom& in, const Geom& out, int64_t work_per_channel, Body&& body) {
+void for_each_channel_block(const Geom& in, const Geom& out, int64_t work_per_channel, Body&& body,
+                            int64_t max_block = kChannelBlock) {
   const bool cl = in.sC == 1 && out.sC == 1 && in.C > 1;
-  const int64_t cb = cl ? std::min<int64_t>(in.C, kChannelBlock) : 1;
+  const int64_t cb = cl ? std::clamp<int64_t>(std::min(in.C, max_block), 1, kChannelBlock) : 1;
   const int64_t nblk = (in.C + cb - 1) / cb;
   for_each_plane(in.N, nblk, work_per_channel * cb, [&](int64_t n, int64_t blk) {
     const int64_t c0 = blk * cb;

@@ -121,7 +121,7 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
     // Correlation weights: the filter flipped on both axes unless flip_filter (a true convolution), times gain.
     auto weight = [&](const std::vector<double>& f, int64_t n, int64_t i) { return p.flip_filter ? f[i] : f[n - 1 - i]; };
     if (fir->separable) {
-      // Two passes: along x into an [H, Wo, channels] buffer, then along y a row at a time (dense inner loop).
+      // Two passes: along x into an [H, Wo, channels] scratch buffer, then along y a row at a time (dense inner loop).
       std::vector<T> wx(static_cast<size_t>(nxt)), wy(ty.tap.size());
       for (int64_t b = 0; b < nxt; ++b) wx[b] = static_cast<T>(weight(fir->v, fw, tx.tap[b]));
       for (size_t a = 0; a < ty.tap.size(); ++a) wy[a] = static_cast<T>(p.gain * weight(fir->u, fh, ty.tap[a]));
@@ -155,7 +155,7 @@ Tensor upfirdn2d_impl(const Tensor& x, const std::shared_ptr<const Fir>& fir, co
           for (int64_t ox = 0; ox < Wo; ++ox)
             for (int64_t k = 0; k < cw; ++k) yrow[ox * gy.sW + k * syc] = acc[ox * cw + k];
         }
-      });
+      }, std::max<int64_t>(1, (int64_t{1} << 20) / std::max<int64_t>(1, gx.H * Wo)));  // scratch up to ~1M elements
       return;
     }
     // General 2-D filter: per filter row, the weight of every x tap, so the inner loop reads two flat arrays.
