@@ -9,16 +9,6 @@
 namespace hf {
 namespace {
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(Tensor, StorageIsAlignedAndContiguous) {
   for (DType dt : {DType::f32, DType::f64, DType::i64, DType::u8}) {
     Tensor t = Tensor::zeros({3, 5, 7}, dt);
@@ -36,9 +26,9 @@ TEST(Tensor, CreationAndValues) {
   EXPECT_DOUBLE_EQ(Tensor::scalar(3.0, DType::f64).item(), 3.0);
   EXPECT_EQ(Tensor::scalar(1.0).dim(), 0);
   EXPECT_EQ(Tensor::from_vector<int64_t>({4, 5}, {2}).to_vector<int64_t>(), (std::vector<int64_t>{4, 5}));
-  EXPECT_NE(error_of([] { Tensor::from_values({1, 2, 3}, {2, 2}); }).find("[2,2]"), std::string::npos);
-  EXPECT_NE(error_of([] { Tensor::zeros({2}, DType::f32).data<double>(); }).find("float32[2]"), std::string::npos);
-  EXPECT_NE(error_of([] { Tensor::zeros({2}).item(); }).find("one-element"), std::string::npos);
+  EXPECT_NE(test::error_message([] { Tensor::from_values({1, 2, 3}, {2, 2}); }).find("[2,2]"), std::string::npos);
+  EXPECT_NE(test::error_message([] { Tensor::zeros({2}, DType::f32).data<double>(); }).find("float32[2]"), std::string::npos);
+  EXPECT_NE(test::error_message([] { Tensor::zeros({2}).item(); }).find("one-element"), std::string::npos);
 }
 
 TEST(Tensor, ViewsShareStorageAndVersion) {
@@ -68,7 +58,7 @@ TEST(Tensor, ReshapeOfNonContiguousCopies) {
 
 TEST(Tensor, InPlaceOnRequiresGradIsRefusedUnlessNoGrad) {
   Tensor w = Tensor::ones({2}, DType::f64).set_requires_grad();
-  EXPECT_NE(error_of([&] { w.add_(Tensor::ones({2}, DType::f64)); }).find("add_"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { w.add_(Tensor::ones({2}, DType::f64)); }).find("add_"), std::string::npos);
   {
     NoGradGuard no_grad;
     w.add_(Tensor::ones({2}, DType::f64), 2.0);
@@ -81,16 +71,16 @@ TEST(Tensor, CopyConvertsDtypesAndChecksShapes) {
   Tensor b = Tensor::zeros({2}, DType::f32);
   b.copy_(a);
   EXPECT_EQ(b.to_vector<float>(), (std::vector<float>{1.5f, -2.25f}));
-  EXPECT_NE(error_of([&] { b.copy_(Tensor::zeros({3})); }).find("float32[3]"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { b.copy_(Tensor::zeros({3})); }).find("float32[3]"), std::string::npos);
 }
 
 TEST(Tensor, OnlyFloatingLeavesRequireGrad) {
-  EXPECT_NE(error_of([] { Tensor::zeros({2}, DType::i64).set_requires_grad(); }).find("int64[2]"),
+  EXPECT_NE(test::error_message([] { Tensor::zeros({2}, DType::i64).set_requires_grad(); }).find("int64[2]"),
             std::string::npos);
   Tensor x = Tensor::ones({2}, DType::f64).set_requires_grad();
   Tensor y = x * 2.0;
   EXPECT_FALSE(y.is_leaf());
-  EXPECT_NE(error_of([&] { y.set_requires_grad(false); }).find("leaf"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { y.set_requires_grad(false); }).find("leaf"), std::string::npos);
 }
 
 TEST(Rng, SeededStreamsAreReproducibleAndIndependent) {

@@ -10,19 +10,8 @@
 namespace hf {
 namespace {
 
-void expect_error_with(const std::function<void()>& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected hf::Error";
-  } catch (const Error& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << "\nlacks: " << p;
-  }
-}
-
-void expect_near(const std::vector<double>& got, const std::vector<double>& want, double tol) {
-  ASSERT_EQ(got.size(), want.size());
-  for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], tol) << "element " << i;
-}
+using test::expect_error;
+using test::expect_near;
 
 TEST(Linear, ForwardMatchesHandComputation) {
   Generator gen(1);
@@ -73,9 +62,9 @@ TEST(Linear, GradientsWithParametersAsInputs) {
 TEST(Linear, WrongInputIsAnError) {
   Generator gen(1);
   Linear lin(3, 2, gen);
-  expect_error_with([&] { lin(Tensor::zeros({2, 4})); }, {"Linear(3 -> 2)", "float32[2,4]", "last dimension 3"});
-  expect_error_with([&] { lin(Tensor::scalar(1.0)); }, {"Linear(3 -> 2)", "float32[]"});
-  expect_error_with([&] { Linear(0, 2, gen); }, {"Linear", "positive"});
+  expect_error([&] { lin(Tensor::zeros({2, 4})); }, {"Linear(3 -> 2)", "float32[2,4]", "last dimension 3"});
+  expect_error([&] { lin(Tensor::scalar(1.0)); }, {"Linear(3 -> 2)", "float32[]"});
+  expect_error([&] { Linear(0, 2, gen); }, {"Linear", "positive"});
 }
 
 TEST(EqualizedLinear, ForwardAppliesRuntimeGains) {
@@ -127,8 +116,8 @@ TEST(EqualizedLinear, GradientsWithParametersAsInputs) {
 TEST(EqualizedLinear, WrongInputIsAnError) {
   Generator gen(1);
   EqualizedLinear fc(8, 4, gen, {.lr_multiplier = 0.01});
-  expect_error_with([&] { fc(Tensor::zeros({2, 3})); }, {"EqualizedLinear(8 -> 4, lr_multiplier 0.01)", "float32[2,3]"});
-  expect_error_with([&] { EqualizedLinear(8, 4, gen, {.lr_multiplier = 0}); }, {"lr_multiplier"});
+  expect_error([&] { fc(Tensor::zeros({2, 3})); }, {"EqualizedLinear(8 -> 4, lr_multiplier 0.01)", "float32[2,3]"});
+  expect_error([&] { EqualizedLinear(8, 4, gen, {.lr_multiplier = 0}); }, {"lr_multiplier"});
 }
 
 TEST(Init, FansAndXavierKaimingBounds) {

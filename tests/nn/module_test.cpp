@@ -8,9 +8,12 @@
 #include "framework/nn/module.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/reduce.h"
+#include "tests/support/op_check.h"
 
 namespace hf {
 namespace {
+
+using test::expect_error;
 
 class Leaf : public Module {
  public:
@@ -47,15 +50,6 @@ std::vector<std::string> names(const NamedTensors& nt) {
   std::vector<std::string> out;
   for (const auto& [n, _] : nt) out.push_back(n);
   return out;
-}
-
-void expect_error(const std::function<void()>& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected hf::Error";
-  } catch (const Error& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << "\nlacks: " << p;
-  }
 }
 
 // A full state dict of Net with every value distinct, so a load can be checked element by element.

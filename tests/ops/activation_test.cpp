@@ -12,24 +12,8 @@
 namespace hf {
 namespace {
 
-void expect_values(const Tensor& t, const std::vector<double>& want, double tol = 1e-12) {
-  std::vector<double> got = t.to_double_vector();
-  ASSERT_EQ(got.size(), want.size());
-  for (size_t i = 0; i < want.size(); ++i) {
-    if (got[i] == want[i]) continue;  // exact matches, infinities included
-    EXPECT_NEAR(got[i], want[i], tol) << "element " << i;
-  }
-}
-
-template <typename F>
-void expect_error(F f, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "expected hf::Error containing '" << part << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
+using test::expect_error;
+using test::expect_values;
 
 Tensor sample64() { return Tensor::from_values({-1.5, -0.5, 0.25, 2.0}, {2, 2}, DType::f64); }
 Tensor sample32() { return Tensor::from_values({-1.5, -0.5, 0.25, 2.0}, {2, 2}, DType::f32); }

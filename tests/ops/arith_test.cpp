@@ -10,23 +10,10 @@
 namespace hf {
 namespace {
 
-void expect_values(const Tensor& t, const std::vector<double>& want, double tol = 1e-12) {
-  std::vector<double> got = t.to_double_vector();
-  ASSERT_EQ(got.size(), want.size());
-  for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], tol) << "element " << i;
-}
+using test::expect_error;
+using test::expect_values;
+using test::t64;
 
-template <typename F>
-void expect_error(F f, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "expected hf::Error containing '" << part << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
-
-Tensor t64(const std::vector<double>& v, const Shape& s) { return Tensor::from_vector<double>(v, s); }
 Tensor t32(const std::vector<double>& v, const Shape& s) {
   std::vector<float> f(v.begin(), v.end());
   return Tensor::from_vector<float>(f, s);

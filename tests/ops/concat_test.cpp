@@ -11,18 +11,9 @@
 namespace hf {
 namespace {
 
-template <typename F>
-void expect_error(F&& f, std::initializer_list<const char*> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an hf::Error";
-  } catch (const Error& e) {
-    for (const char* p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << "'" << e.what() << "' lacks '" << p << "'";
-  }
-}
+using test::expect_error;
+using test::t64;
 
-Tensor t64(std::initializer_list<double> v, const Shape& s) { return Tensor::from_values(v, s, DType::f64); }
 std::vector<double> vals(const Tensor& t) { return t.to_double_vector(); }
 using V = std::vector<double>;
 

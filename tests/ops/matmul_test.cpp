@@ -6,15 +6,7 @@
 namespace hf {
 namespace {
 
-template <typename F>
-void expect_error(F&& f, std::initializer_list<const char*> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected hf::Error";
-  } catch (const Error& e) {
-    for (const char* p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
-}
+using test::expect_error;
 
 // Reference batched product by plain loops: a [..., n, k], b [..., k, m], batch dims broadcast.
 std::vector<double> ref_matmul(const Tensor& a, const Tensor& b, Shape* out_shape) {

@@ -11,16 +11,7 @@
 namespace hf {
 namespace {
 
-template <typename F>
-void expect_error(F&& f, std::initializer_list<const char*> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an hf::Error";
-  } catch (const Error& e) {
-    for (const char* p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << "'" << e.what() << "' lacks '" << p << "'";
-  }
-}
+using test::expect_error;
 
 std::vector<double> vals(const Tensor& t) { return t.to_double_vector(); }
 using V = std::vector<double>;

@@ -14,16 +14,7 @@
 namespace hf {
 namespace {
 
-template <typename F>
-void expect_error(F&& f, std::initializer_list<const char*> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an hf::Error";
-  } catch (const Error& e) {
-    for (const char* p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << "'" << e.what() << "' lacks '" << p << "'";
-  }
-}
+using test::expect_error;
 
 Tensor iota64(const Shape& s) { return reshape(Tensor::arange(shape_numel(s), DType::f64), s); }
 std::vector<double> vals(const Tensor& t) { return t.to_double_vector(); }

@@ -8,15 +8,7 @@
 namespace hf {
 namespace {
 
-template <typename F>
-void expect_error(F&& f, std::initializer_list<const char*> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected hf::Error";
-  } catch (const Error& e) {
-    for (const char* p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
-}
+using test::expect_error;
 
 // 3x4 with a duplicate at (0, 1) (2 + 3) and an empty row 1.
 SparseMatrixPtr small_matrix() {

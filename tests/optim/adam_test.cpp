@@ -5,9 +5,12 @@
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
 #include "framework/optim/adam.h"
+#include "tests/support/op_check.h"
 
 namespace hf {
 namespace {
+
+using test::expect_near;
 
 // Parameters p = [1, -2, 0.5] (float64) and two gradients fed in turn.
 Tensor make_param() { return Tensor::from_values({1.0, -2.0, 0.5}, {3}, DType::f64).set_requires_grad(); }
@@ -15,11 +18,6 @@ const std::vector<double> kGrad1{0.1, -0.3, 0.0}, kGrad2{0.2, 0.1, -0.4};
 
 void set_grad(Tensor& p, const std::vector<double>& g) {
   p.set_grad(Tensor::from_vector<double>(g, {static_cast<int64_t>(g.size())}));
-}
-
-void expect_near(const std::vector<double>& got, const std::vector<double>& want, double tol = 1e-12) {
-  ASSERT_EQ(got.size(), want.size());
-  for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], tol) << "element " << i;
 }
 
 TEST(Adam, TwoStepsMatchTorchFormulas) {

@@ -3,9 +3,12 @@
 #include "framework/core/error.h"
 #include "framework/optim/lr_scheduler.h"
 #include "framework/optim/sgd.h"
+#include "tests/support/op_check.h"
 
 namespace hf {
 namespace {
+
+using test::expect_near;
 
 std::vector<double> lrs(LRScheduler& s, Optimizer& o, int n) {
   std::vector<double> out;
@@ -16,17 +19,12 @@ std::vector<double> lrs(LRScheduler& s, Optimizer& o, int n) {
   return out;
 }
 
-void expect_near(const std::vector<double>& got, const std::vector<double>& want) {
-  ASSERT_EQ(got.size(), want.size());
-  for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-15) << "epoch " << i + 1;
-}
-
 TEST(LRScheduler, StepLRSequence) {
   Tensor p = Tensor::zeros({2}).set_requires_grad();
   SGD sgd({p}, {.lr = 1.0});
   StepLR sched(sgd, 2, 0.5);
   EXPECT_EQ(sched.lr_at(0), 1.0);
-  expect_near(lrs(sched, sgd, 7), {1.0, 0.5, 0.5, 0.25, 0.25, 0.125, 0.125});
+  expect_near(lrs(sched, sgd, 7), {1.0, 0.5, 0.5, 0.25, 0.25, 0.125, 0.125}, 1e-15);
   EXPECT_EQ(sched.last_epoch(), 7);
   EXPECT_THROW(StepLR(sgd, 0), Error);
 }
@@ -35,7 +33,7 @@ TEST(LRScheduler, ExponentialLRSequence) {
   Tensor p = Tensor::zeros({2}).set_requires_grad();
   SGD sgd({p}, {.lr = 0.1});
   ExponentialLR sched(sgd, 0.9);
-  expect_near(lrs(sched, sgd, 3), {0.09, 0.081, 0.0729});
+  expect_near(lrs(sched, sgd, 3), {0.09, 0.081, 0.0729}, 1e-15);
   EXPECT_NEAR(sched.last_lr(), 0.0729, 1e-15);
 }
 
@@ -52,7 +50,7 @@ TEST(LRScheduler, StateRestoresEpochAndLr) {
   s2.load_state(saved);
   EXPECT_EQ(s2.last_epoch(), 4);
   EXPECT_NEAR(b.lr(), 0.1, 1e-15);
-  expect_near(lrs(s2, b, 3), {0.1, 0.01, 0.01});
+  expect_near(lrs(s2, b, 3), {0.1, 0.01, 0.01}, 1e-15);
   SavedState bad;
   bad.counters.emplace_back("epoch", 2);
   EXPECT_THROW(s2.load_state(bad), Error);

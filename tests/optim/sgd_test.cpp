@@ -3,20 +3,18 @@
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
 #include "framework/optim/sgd.h"
+#include "tests/support/op_check.h"
 
 namespace hf {
 namespace {
+
+using test::expect_near;
 
 Tensor make_param() { return Tensor::from_values({1.0, -2.0, 0.5}, {3}, DType::f64).set_requires_grad(); }
 const std::vector<double> kGrad1{0.1, -0.3, 0.0}, kGrad2{0.2, 0.1, -0.4};
 
 void set_grad(Tensor& p, const std::vector<double>& g) {
   p.set_grad(Tensor::from_vector<double>(g, {static_cast<int64_t>(g.size())}));
-}
-
-void expect_near(const std::vector<double>& got, const std::vector<double>& want) {
-  ASSERT_EQ(got.size(), want.size());
-  for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-12) << "element " << i;
 }
 
 std::vector<double> two_steps(const SGDOptions& o, std::vector<double>* after_first = nullptr) {

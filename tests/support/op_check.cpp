@@ -33,6 +33,39 @@ void expect_gradients(const std::string& what, const DiffFunction& f, const Tens
   EXPECT_TRUE(second.ok) << what << " second gradient: " << second.message;
 }
 
+Tensor t64(const std::vector<double>& values, const Shape& shape) { return Tensor::from_vector<double>(values, shape); }
+
+void expect_near(const std::vector<double>& got, const std::vector<double>& want, double tol) {
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    if (got[i] == want[i]) continue;
+    EXPECT_NEAR(got[i], want[i], tol) << "element " << i;
+  }
+}
+
+void expect_values(const Tensor& got, const std::vector<double>& want, double tol) {
+  expect_near(got.to_double_vector(), want, tol);
+}
+
+void expect_error(const std::function<void()>& f, std::initializer_list<std::string_view> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "expected an hf::Error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    for (std::string_view p : parts) EXPECT_NE(what.find(p), std::string::npos) << "'" << what << "' lacks '" << p << "'";
+  }
+}
+
+std::string error_message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 std::optional<std::filesystem::path> shared_dir() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("HEADFORGE_SHARED"); env && *env) {

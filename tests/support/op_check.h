@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "framework/autograd/gradcheck.h"
 #include "framework/core/rng.h"
@@ -21,6 +25,19 @@ Tensor away_from_zero64(const Shape& shape, uint64_t seed, double margin = 0.1, 
 // gradcheck and gradgradcheck of f at inputs; a failure names `what`.
 void expect_gradients(const std::string& what, const DiffFunction& f, const Tensors& inputs,
                       const GradcheckOptions& opt = {});
+
+// A float64 tensor of `shape` holding `values` (row-major).
+Tensor t64(const std::vector<double>& values, const Shape& shape);
+
+// Elementwise |got - want| <= tol (exact matches, infinities included, always pass); names the first bad element.
+void expect_values(const Tensor& got, const std::vector<double>& want, double tol = 1e-12);
+void expect_near(const std::vector<double>& got, const std::vector<double>& want, double tol = 1e-12);
+
+// Runs f and expects an hf::Error whose message contains every one of `parts`.
+void expect_error(const std::function<void()>& f, std::initializer_list<std::string_view> parts);
+inline void expect_error(const std::function<void()>& f, const std::string& part) { expect_error(f, {part}); }
+// The message of the hf::Error that f throws ("" when it throws none).
+std::string error_message(const std::function<void()>& f);
 
 // <source root>/../shared, or $HEADFORGE_SHARED; nullopt when absent.
 std::optional<std::filesystem::path> shared_dir();
