@@ -9,19 +9,8 @@
 
 namespace hf {
 
-namespace {
-
-// out = f(x) elementwise for a floating x (f takes and returns the element type).
-template <typename F>
-Tensor unary(const char* op, const Tensor& x, F f) {
-  HF_CHECK(x.defined(), op, ": undefined input");
-  return dispatch_float(x.dtype(), op, [&]<typename T>() { return kernels::map1<T>(x, [f](T v) { return f(v); }); });
-}
-
-}  // namespace
-
 Tensor relu(const Tensor& x) {
-  Tensor y = unary("relu", x, [](auto v) { return v > 0 ? v : decltype(v)(0); });
+  Tensor y = kernels::unary("relu", x, [](auto v) { return v > 0 ? v : decltype(v)(0); });
   // where, not a 0/1 product, so an infinite incoming gradient on the flat side gives 0, not NaN.
   return record("relu", {x}, y, {x}, [](const BackwardContext& c) {
     return Tensors{where(gt(c.saved(0), 0.0), c.grad(), 0.0)};
@@ -29,7 +18,7 @@ Tensor relu(const Tensor& x) {
 }
 
 Tensor leaky_relu(const Tensor& x, double negative_slope) {
-  Tensor y = unary("leaky_relu", x, [negative_slope](auto v) {
+  Tensor y = kernels::unary("leaky_relu", x, [negative_slope](auto v) {
     using T = decltype(v);
     return v > 0 ? v : static_cast<T>(negative_slope) * v;
   });
@@ -39,7 +28,7 @@ Tensor leaky_relu(const Tensor& x, double negative_slope) {
 }
 
 Tensor elu(const Tensor& x, double alpha) {
-  Tensor y = unary("elu", x, [alpha](auto v) {
+  Tensor y = kernels::unary("elu", x, [alpha](auto v) {
     using T = decltype(v);
     return v > 0 ? v : static_cast<T>(alpha * std::expm1(static_cast<double>(v)));
   });
@@ -50,7 +39,7 @@ Tensor elu(const Tensor& x, double alpha) {
 }
 
 Tensor tanh(const Tensor& x) {
-  Tensor y = unary("tanh", x, [](auto v) { return std::tanh(v); });
+  Tensor y = kernels::unary("tanh", x, [](auto v) { return std::tanh(v); });
   return record("tanh", {x}, y, {y}, [](const BackwardContext& c) {
     Tensor yv = c.saved(0);
     return Tensors{c.grad() * rsub(1.0, yv * yv)};
@@ -58,7 +47,7 @@ Tensor tanh(const Tensor& x) {
 }
 
 Tensor sigmoid(const Tensor& x) {
-  Tensor y = unary("sigmoid", x, [](auto v) {
+  Tensor y = kernels::unary("sigmoid", x, [](auto v) {
     using T = decltype(v);
     // Split by sign so exp never overflows.
     if (v >= 0) return T(1) / (T(1) + std::exp(-v));
@@ -73,7 +62,7 @@ Tensor sigmoid(const Tensor& x) {
 
 Tensor softplus(const Tensor& x, double beta, double threshold) {
   HF_CHECK(beta != 0.0, "softplus: beta must be nonzero");
-  Tensor y = unary("softplus", x, [beta, threshold](auto v) {
+  Tensor y = kernels::unary("softplus", x, [beta, threshold](auto v) {
     using T = decltype(v);
     const double bx = beta * static_cast<double>(v);
     if (bx > threshold) return v;

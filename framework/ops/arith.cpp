@@ -8,15 +8,9 @@ namespace hf {
 
 namespace {
 
-Shape binary_shape(const Tensor& a, const Tensor& b, const char* op) {
-  HF_CHECK(a.defined() && b.defined(), op, ": undefined operand");
-  HF_CHECK(a.dtype() == b.dtype(), op, ": dtype mismatch between ", a.describe(), " and ", b.describe());
-  return broadcast_shapes(a.shape(), b.shape(), op);
-}
-
 template <typename F>
 Tensor binary(const char* op, const Tensor& a, const Tensor& b, F f) {
-  Shape shape = binary_shape(a, b, op);
+  Shape shape = kernels::binary_shape(op, a, b);
   return dispatch_float(a.dtype(), op, [&]<typename T>() { return kernels::map2<T>(a, b, shape, f); });
 }
 

@@ -15,18 +15,6 @@ namespace hf {
 namespace {
 
 template <typename F>
-Tensor unary(const char* op, const Tensor& x, F f) {
-  HF_CHECK(x.defined(), op, ": undefined input");
-  return dispatch_float(x.dtype(), op, [&]<typename T>() { return kernels::map1<T>(x, [f](T v) { return f(v); }); });
-}
-
-Shape binary_shape(const char* op, const Tensor& a, const Tensor& b) {
-  HF_CHECK(a.defined() && b.defined(), op, ": undefined operand");
-  HF_CHECK(a.dtype() == b.dtype(), op, ": dtype mismatch between ", a.describe(), " and ", b.describe());
-  return broadcast_shapes(a.shape(), b.shape(), op);
-}
-
-template <typename F>
 Tensor binary(const char* op, const Tensor& a, const Tensor& b, const Shape& shape, F f) {
   return dispatch_float(a.dtype(), op, [&]<typename T>() {
     return kernels::map2<T>(a, b, shape, [f](T x, T y) { return f(x, y); });
@@ -44,7 +32,7 @@ Tensor mask_of(const Tensor& x, const char* op, P pred) {
 // uint8 result of pred(a[i], b[i]) over the broadcast shape, for any (same) dtype of a and b.
 template <typename P>
 Tensor compare(const char* op, const Tensor& a, const Tensor& b, P pred) {
-  Shape shape = binary_shape(op, a, b);
+  Shape shape = kernels::binary_shape(op, a, b);
   Tensor out = Tensor::empty(shape, DType::u8);
   uint8_t* o = out.data<uint8_t>();
   dispatch_all(a.dtype(), [&]<typename T>() {
@@ -84,7 +72,7 @@ Tensor compare_scalar(const char* op, const Tensor& x, double s, P pred) {
 // --- pow ------------------------------------------------------------------------------------------
 
 Tensor pow(const Tensor& x, double exponent) {
-  Tensor y = unary("pow", x, [exponent](auto v) {
+  Tensor y = kernels::unary("pow", x, [exponent](auto v) {
     using T = decltype(v);
     return static_cast<T>(std::pow(static_cast<double>(v), exponent));
   });
@@ -97,7 +85,7 @@ Tensor pow(const Tensor& x, double exponent) {
 }
 
 Tensor pow(const Tensor& x, const Tensor& exponent) {
-  Shape shape = binary_shape("pow", x, exponent);
+  Shape shape = kernels::binary_shape("pow", x, exponent);
   Tensor y = binary("pow", x, exponent, shape, [](auto a, auto e) { return std::pow(a, e); });
   Shape sx = x.shape(), se = exponent.shape();
   return record("pow", {x, exponent}, y, {x, exponent, y}, [sx, se](const BackwardContext& c) {
@@ -118,17 +106,17 @@ Tensor pow(const Tensor& x, const Tensor& exponent) {
 // --- unary math -----------------------------------------------------------------------------------
 
 Tensor exp(const Tensor& x) {
-  Tensor y = unary("exp", x, [](auto v) { return std::exp(v); });
+  Tensor y = kernels::unary("exp", x, [](auto v) { return std::exp(v); });
   return record("exp", {x}, y, {y}, [](const BackwardContext& c) { return Tensors{c.grad() * c.saved(0)}; });
 }
 
 Tensor log(const Tensor& x) {
-  Tensor y = unary("log", x, [](auto v) { return std::log(v); });
+  Tensor y = kernels::unary("log", x, [](auto v) { return std::log(v); });
   return record("log", {x}, y, {x}, [](const BackwardContext& c) { return Tensors{c.grad() / c.saved(0)}; });
 }
 
 Tensor sqrt(const Tensor& x) {
-  Tensor y = unary("sqrt", x, [](auto v) { return std::sqrt(v); });
+  Tensor y = kernels::unary("sqrt", x, [](auto v) { return std::sqrt(v); });
   // d sqrt(x) = 1 / (2 sqrt(x)), from the saved output.
   return record("sqrt", {x}, y, {y}, [](const BackwardContext& c) {
     return Tensors{mul(c.grad() / c.saved(0), 0.5)};
@@ -136,7 +124,7 @@ Tensor sqrt(const Tensor& x) {
 }
 
 Tensor rsqrt(const Tensor& x) {
-  Tensor y = unary("rsqrt", x, [](auto v) {
+  Tensor y = kernels::unary("rsqrt", x, [](auto v) {
     using T = decltype(v);
     return T(1) / std::sqrt(v);
   });
@@ -148,12 +136,12 @@ Tensor rsqrt(const Tensor& x) {
 }
 
 Tensor abs(const Tensor& x) {
-  Tensor y = unary("abs", x, [](auto v) { return std::abs(v); });
+  Tensor y = kernels::unary("abs", x, [](auto v) { return std::abs(v); });
   return record("abs", {x}, y, {x}, [](const BackwardContext& c) { return Tensors{c.grad() * sign(c.saved(0))}; });
 }
 
 Tensor square(const Tensor& x) {
-  Tensor y = unary("square", x, [](auto v) { return v * v; });
+  Tensor y = kernels::unary("square", x, [](auto v) { return v * v; });
   return record("square", {x}, y, {x}, [](const BackwardContext& c) {
     return Tensors{mul(c.grad() * c.saved(0), 2.0)};
   });
@@ -161,7 +149,7 @@ Tensor square(const Tensor& x) {
 
 Tensor sign(const Tensor& x) {
   // Not recorded: the result is a constant, like a comparison.
-  return unary("sign", x, [](auto v) {
+  return kernels::unary("sign", x, [](auto v) {
     using T = decltype(v);
     return v > 0 ? T(1) : (v < 0 ? T(-1) : v);  // v itself keeps 0 and NaN
   });
@@ -171,7 +159,7 @@ Tensor clamp(const Tensor& x, std::optional<double> lo, std::optional<double> hi
   HF_CHECK(!lo || !hi || *lo <= *hi, "clamp: lower bound ", *lo, " is above upper bound ", *hi, " for ",
            x.describe());
   const double l = lo.value_or(-INFINITY), h = hi.value_or(INFINITY);
-  Tensor y = unary("clamp", x, [l, h](auto v) {
+  Tensor y = kernels::unary("clamp", x, [l, h](auto v) {
     using T = decltype(v);
     const double d = static_cast<double>(v);
     return d < l ? static_cast<T>(l) : (d > h ? static_cast<T>(h) : v);  // NaN passes through
@@ -185,7 +173,7 @@ Tensor clamp(const Tensor& x, std::optional<double> lo, std::optional<double> hi
 
 Tensor where(const Tensor& mask, const Tensor& a, const Tensor& b) {
   HF_CHECK(mask.defined(), "where: undefined mask");
-  Shape ab = binary_shape("where", a, b);
+  Shape ab = kernels::binary_shape("where", a, b);
   HF_CHECK(is_floating(a.dtype()), "where: expected floating-point values, got ", a.describe(), " and ",
            b.describe());
   Shape shape = broadcast_shapes(mask.shape(), ab, "where");
@@ -234,7 +222,7 @@ namespace {
 // pick_a(a, b) says where the result (and the gradient) comes from a; NaN in either operand propagates.
 template <typename Pick>
 Tensor extremum(const char* op, const Tensor& a, const Tensor& b, Pick pick_a) {
-  Shape shape = binary_shape(op, a, b);
+  Shape shape = kernels::binary_shape(op, a, b);
   Tensor y = binary(op, a, b, shape, [pick_a](auto u, auto v) { return (pick_a(u, v) || u != u) ? u : v; });
   Shape sa = a.shape(), sb = b.shape();
   return record(op, {a, b}, y, {a, b}, [op, sa, sb, pick_a](const BackwardContext& c) {

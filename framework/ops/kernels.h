@@ -55,6 +55,20 @@ Tensor map1(const Tensor& x, F f) {
   return out;
 }
 
+// Broadcast shape of two operands of one floating dtype; throws naming `op` and both shapes otherwise.
+inline Shape binary_shape(const char* op, const Tensor& a, const Tensor& b) {
+  HF_CHECK(a.defined() && b.defined(), op, ": undefined operand");
+  HF_CHECK(a.dtype() == b.dtype(), op, ": dtype mismatch between ", a.describe(), " and ", b.describe());
+  return broadcast_shapes(a.shape(), b.shape(), op);
+}
+
+// The forward of a unary op: out = f(x) elementwise for a floating x (f takes and returns the element type).
+template <typename F>
+Tensor unary(const char* op, const Tensor& x, F f) {
+  HF_CHECK(x.defined(), op, ": undefined input");
+  return dispatch_float(x.dtype(), op, [&]<typename T>() { return map1<T>(x, [f](T v) { return f(v); }); });
+}
+
 // out[i] = f(x[i], y[i]) over the broadcast shape.
 template <typename T, typename F>
 Tensor map2(const Tensor& x, const Tensor& y, const Shape& shape, F f) {
