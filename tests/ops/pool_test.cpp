@@ -14,21 +14,8 @@
 namespace hf {
 namespace {
 
-void expect_values(const Tensor& t, const std::vector<double>& want, double tol = 1e-12) {
-  std::vector<double> got = t.to_double_vector();
-  ASSERT_EQ(got.size(), want.size());
-  for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], tol) << "element " << i;
-}
-
-template <typename F>
-void expect_error(F f, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "expected hf::Error containing '" << part << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
+using test::expect_error;
+using test::expect_values;
 
 // The 4x4 ramp x[h][w] = 4h + w as [1, 1, 4, 4].
 Tensor ramp(double scale = 1.0, double shift = 0.0, DType dtype = DType::f64) {
