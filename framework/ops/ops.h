@@ -12,6 +12,8 @@
 #include "framework/ops/index.h"
 #include "framework/ops/matmul.h"
 #include "framework/ops/pad.h"
+#include "framework/ops/pool.h"
 #include "framework/ops/reduce.h"
+#include "framework/ops/resample.h"
 #include "framework/ops/shape.h"
 #include "framework/ops/sparse.h"
