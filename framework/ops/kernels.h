@@ -9,10 +9,9 @@
 
 namespace hf::kernels {
 
-// A fresh dense tensor of `shape` whose memory order follows `ref`'s when ref has that shape, so layouts such as
-// channels-last survive elementwise ops instead of being converted back to row-major.
-inline Tensor empty_like_layout(const Tensor& ref, const Shape& shape, DType dtype) {
-  if (ref.shape() != shape || ref.is_contiguous()) return Tensor::empty(shape, dtype);
+// A fresh dense tensor of `shape` (as many dims as ref) laid out in the memory order of ref's strides.
+inline Tensor empty_like_order(const Tensor& ref, const Shape& shape, DType dtype) {
+  if (ref.is_contiguous()) return Tensor::empty(shape, dtype);
   const size_t nd = shape.size();
   std::vector<size_t> order(nd);
   for (size_t i = 0; i < nd; ++i) order[i] = i;
@@ -25,6 +24,12 @@ inline Tensor empty_like_layout(const Tensor& ref, const Shape& shape, DType dty
   }
   Tensor base = Tensor::empty({shape_numel(shape)}, dtype);
   return Tensor::make_view(base.storage(), 0, shape, strides, dtype);
+}
+
+// Like empty_like_order when ref has exactly `shape`, so layouts such as channels-last survive elementwise ops
+// instead of being converted back to row-major; row-major otherwise.
+inline Tensor empty_like_layout(const Tensor& ref, const Shape& shape, DType dtype) {
+  return ref.shape() == shape ? empty_like_order(ref, shape, dtype) : Tensor::empty(shape, dtype);
 }
 
 // The operand whose layout an output of `shape` follows: the first with exactly that shape.

@@ -8,6 +8,7 @@
 
 #include "framework/core/tensor.h"
 #include "framework/core/threads.h"
+#include "framework/ops/kernels.h"
 
 namespace hf::planes {
 
@@ -31,24 +32,7 @@ inline void check_nchw(const Tensor& x, const char* op, const char* what = "inpu
 
 // A dense tensor of the 4-D `shape` whose memory order follows `ref`'s (ordered by ref's strides), zeroed if asked.
 inline Tensor empty_like_order(const Tensor& ref, const Shape& shape, DType dtype, bool zero = false) {
-  Tensor out;
-  if (ref.is_contiguous()) {
-    out = Tensor::empty(shape, dtype);
-  } else {
-    const size_t nd = shape.size();
-    std::vector<size_t> order(nd);
-    for (size_t i = 0; i < nd; ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return ref.strides()[a] > ref.strides()[b]; });
-    Shape strides(nd);
-    int64_t acc = 1;
-    for (size_t i = nd; i-- > 0;) {
-      strides[order[i]] = acc;
-      acc *= shape[order[i]];
-    }
-    Tensor base = Tensor::empty({shape_numel(shape)}, dtype);
-    out = Tensor::make_view(base.storage(), 0, shape, strides, dtype);
-  }
+  Tensor out = kernels::empty_like_order(ref, shape, dtype);
   if (zero) {
     unsigned char* p = static_cast<unsigned char*>(out.storage()->data());
     std::fill(p, p + shape_numel(shape) * static_cast<int64_t>(dtype_size(dtype)), static_cast<unsigned char>(0));
