@@ -5,3 +5,21 @@ target_include_directories(hf_framework PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hf_framework PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen Threads::Threads)
 # Eigen's GEMM must not spawn its own threads inside our OpenMP regions; we parallelise around it.
 target_compile_definitions(hf_framework PUBLIC EIGEN_DONT_PARALLELIZE)
+# Image I/O (framework/io/image) through OpenImageIO; mesh I/O (framework/io/mesh) through OpenMesh.
+find_package(OpenImageIO CONFIG REQUIRED)
+# Debian's OIIO 2.4 export names /usr/include/opencv4 (its OpenCV plugin) even when OpenCV is not installed; CMake
+# refuses imported targets with missing include dirs, so keep only the folders that exist.
+foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(_dirs OpenImageIO::OpenImageIO ${_prop})
+  if(_dirs)
+    set(_kept "")
+    foreach(_d IN LISTS _dirs)
+      if(EXISTS "${_d}")
+        list(APPEND _kept "${_d}")
+      endif()
+    endforeach()
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_kept}")
+  endif()
+endforeach()
+find_package(OpenMesh CONFIG REQUIRED)
+target_link_libraries(hf_framework PUBLIC OpenImageIO::OpenImageIO OpenMeshCore)

@@ -26,6 +26,8 @@ packages=(
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev     # bench/ (headforge-bench)
   libcli11-dev         # the headforge CLI
+  libopenimageio-dev   # framework/io/image: PNG, EXR, JPEG, TIFF reading/writing and filtered resizing
+  libopenmesh-dev      # framework/io/mesh: OBJ/PLY reading with per-halfedge UVs
 )
 
 missing=()
