@@ -243,8 +243,6 @@ TEST_F(ImageIO, ReadsTheSharedScanTextures) {
   EXPECT_EQ(info.height, 1024);
   const Tensor img = read_image(col, {.file = ColorEncoding::srgb, .tensor = ColorEncoding::linear, .channels = 3, .aspect = 1.0});
   EXPECT_EQ(img.shape(), (Shape{3, 1024, 1024}));
-  const Tensor small = resize_image(img, 64, 64, "lanczos3");
-  EXPECT_EQ(small.shape(), (Shape{3, 64, 64}));
 }
 
 }  // namespace

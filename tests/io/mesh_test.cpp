@@ -196,13 +196,15 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
   expect_error([&] { read_mesh(dir_ / "missing.obj"); }, {"read_mesh", "missing.obj", "no such file"});
   expect_error([&] { read_mesh(write_text("m.stl", "solid x\n")); }, {"m.stl", "unsupported extension"});
   expect_error([&] { read_mesh(write_text("g.ply", "\x7f\x45garbage bytes \x01\x02\x03\n")); }, {"g.ply", "cannot read it as a mesh"});
-  expect_error([&] { read_mesh(write_text("g.obj", "\x01\x02 nothing here\nv 1 2\n")); }, {"g.obj", "no faces"});
+  expect_error([&] { read_mesh(write_text("g.obj", "\x01\x02 nothing here\n")); }, {"g.obj", "no faces"});
+  expect_error([&] { read_mesh(write_text("v.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 2\nf 1 2 3\n")); },
+               {"v.obj", "declares 4 vertices and 1 faces, OpenMesh built 3 and 1", "could not parse"});
   // Three triangles on one edge: OpenMesh would duplicate vertices to add the third.
   const std::string fan = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
   testing::internal::CaptureStderr();
   testing::internal::CaptureStdout();
-  expect_error([&] { read_mesh(write_text("nm.obj", fan)); }, {"nm.obj", "declares 5 vertices and 3 faces", "non-manifold"});
-  expect_error([&] { read_mesh(write_text("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")); }, {"bad.obj"});
+  expect_error([&] { read_mesh(write_text("nm.obj", fan)); }, {"nm.obj", "declares 5 vertices and 3 faces, OpenMesh built 8 and 3", "non-manifold", "complex edge"});
+  expect_error([&] { read_mesh(write_text("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")); }, {"bad.obj", "declares 3 vertices and 1 faces, OpenMesh built 3 and 0", "dropped", "invalid vertex index"});
   expect_error([&] { read_mesh(write_text("rep.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n")); }, {"rep.obj"});
   const std::string out = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();

@@ -193,13 +193,19 @@ TriMesh read_mesh(const fs::path& path) {
   }
   const std::string note = log.empty() ? std::string() : detail::concat(" (OpenMesh: ", log, ")");
   HF_CHECK(ok, "read_mesh: ", quoted(path), ": cannot read it as a mesh", note);
+  const int64_t built_v = static_cast<int64_t>(m.n_vertices()), built_f = static_cast<int64_t>(m.n_faces());
+  if (built_v != declared.vertices || built_f != declared.faces) {
+    // Which of OpenMesh's silent repairs happened, in the file's terms.
+    const char* why = built_v > declared.vertices
+                          ? "non-manifold faces, which OpenMesh adds on duplicated vertices"
+                      : built_f < declared.faces
+                          ? "faces OpenMesh dropped: a non-manifold edge or vertex, a repeated or invalid vertex index"
+                          : "element lines OpenMesh could not parse";
+    HF_FAIL("read_mesh: ", quoted(path), ": the file declares ", declared.vertices, " vertices and ", declared.faces,
+            " faces, OpenMesh built ", built_v, " and ", built_f, " (", why, ")", note);
+  }
   HF_CHECK(m.n_faces() > 0, "read_mesh: ", quoted(path), ": expected a mesh with faces, found ", m.n_vertices(),
            " vertices and no faces", note);
-  HF_CHECK(static_cast<int64_t>(m.n_vertices()) == declared.vertices &&
-               static_cast<int64_t>(m.n_faces()) == declared.faces,
-           "read_mesh: ", quoted(path), ": the file declares ", declared.vertices, " vertices and ", declared.faces,
-           " faces, OpenMesh built ", m.n_vertices(), " and ", m.n_faces(),
-           " (a non-manifold edge or vertex, a face repeating a vertex or a bad index)", note);
 
   TriMesh out;
   out.positions.reserve(m.n_vertices());
