@@ -3,11 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <random>
+
+#include <unistd.h>
 
 #include "framework/core/error.h"
 #include "tests/support/op_check.h"
@@ -19,8 +22,8 @@ namespace fs = std::filesystem;
 class ImageIO : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hf-image-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                        "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    const char* test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::temp_directory_path() / ("hf-image-test-" + std::to_string(::getpid()) + "-" + test);
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -66,7 +69,8 @@ void expect_error(const std::function<void()>& f, const std::vector<std::string>
     f();
     ADD_FAILURE() << "expected an hf::Error containing '" << parts.front() << "'";
   } catch (const Error& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << "\n  lacks: " << p;
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << "\n  lacks: " << p;
   }
 }
 
@@ -106,7 +110,8 @@ TEST_F(ImageIO, Png16BitRoundTripIsExactAndIsTheDataMapDefault) {
 TEST_F(ImageIO, AlphaIsStraightAndNeverSrgbConverted) {
   // Colour under zero alpha survives (no premultiplication), and alpha is linear even in an sRGB file.
   const Tensor img = Tensor::from_vector<float>({0.8f, 0.2f, 0.6f, 0.4f, 0.0f, 1.0f, 0.0f, 0.5f}, {4, 1, 2});
-  write_image(path("a.png"), img, {.tensor = ColorEncoding::linear, .file = ColorEncoding::srgb, .format = PixelFormat::uint16});
+  write_image(path("a.png"), img,
+              {.tensor = ColorEncoding::linear, .file = ColorEncoding::srgb, .format = PixelFormat::uint16});
   const Tensor raw = read_image(path("a.png"), {.file = ColorEncoding::srgb, .tensor = ColorEncoding::srgb});
   const auto r = raw.to_double_vector();
   EXPECT_NEAR(r[0], linear_to_srgb(0.8), 0.5 / 65535 + 1e-7);
@@ -164,8 +169,10 @@ TEST_F(ImageIO, SrgbTransferMatchesTheFormula) {
   // Reading decodes 8-bit codes with the formula; writing linear into an sRGB file encodes and rounds.
   const Tensor codes = Tensor::from_vector<float>({0.0f, 10 / 255.0f, 128 / 255.0f, 1.0f}, {1, 2, 2});
   write_image(path("s.png"), codes, {.tensor = ColorEncoding::srgb, .file = ColorEncoding::srgb});
-  const auto lin = read_image(path("s.png"), {.file = ColorEncoding::srgb, .tensor = ColorEncoding::linear}).to_double_vector();
-  const auto kept = read_image(path("s.png"), {.file = ColorEncoding::srgb, .tensor = ColorEncoding::srgb}).to_double_vector();
+  const ImageReadOptions decode{.file = ColorEncoding::srgb, .tensor = ColorEncoding::linear};
+  const ImageReadOptions keep{.file = ColorEncoding::srgb, .tensor = ColorEncoding::srgb};
+  const auto lin = read_image(path("s.png"), decode).to_double_vector();
+  const auto kept = read_image(path("s.png"), keep).to_double_vector();
   const double want_codes[] = {0, 10, 128, 255};
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(lin[i], srgb_to_linear(want_codes[i] / 255), 1e-7);
@@ -173,7 +180,7 @@ TEST_F(ImageIO, SrgbTransferMatchesTheFormula) {
   }
   const Tensor linear = Tensor::from_vector<float>({0.0f, 0.001f, 0.18f, 0.5f}, {1, 2, 2});
   write_image(path("l.png"), linear, {.tensor = ColorEncoding::linear, .file = ColorEncoding::srgb});
-  const auto stored = read_image(path("l.png"), {.file = ColorEncoding::srgb, .tensor = ColorEncoding::srgb}).to_double_vector();
+  const auto stored = read_image(path("l.png"), keep).to_double_vector();
   const double in[] = {0.0, 0.001, 0.18, 0.5};
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(stored[i], std::nearbyint(linear_to_srgb(in[i]) * 255) / 255, 1e-7);
 }
@@ -192,7 +199,8 @@ TEST_F(ImageIO, ResizeKeepsConstantsAndAveragesInLinearLight) {
   const Tensor bw = Tensor::from_vector<float>({0, 1, 0, 1}, {1, 2, 2});
   EXPECT_NEAR(resize_image(bw, 1, 1, "box", ColorEncoding::linear).item(), 0.5, 1e-6);
   EXPECT_NEAR(resize_image(bw, 1, 1, "box", ColorEncoding::srgb).item(), linear_to_srgb(0.5), 1e-5);
-  expect_error([&] { resize_image(flat, 4, 4, "nearest-ish"); }, {"resize_image", "unknown filter 'nearest-ish'", "lanczos3"});
+  expect_error([&] { resize_image(flat, 4, 4, "nearest-ish"); },
+               {"resize_image", "unknown filter 'nearest-ish'", "lanczos3"});
   expect_error([&] { resize_image(flat, 0, 4); }, {"resize_image", "positive target size"});
   expect_error([&] { resize_image(Tensor::zeros({8, 8}), 4, 4); }, {"resize_image", "float32[8,8]"});
 }
@@ -203,7 +211,8 @@ TEST_F(ImageIO, BadInputsNameTheFile) {
   expect_error([&] { read_image(path("missing.png")); }, {"read_image", "missing.png", "no such file"});
   expect_error([&] { read_image(path("rgb.png"), {.channels = 1}); }, {f, "expected 1 channel(s), the file has 3"});
   expect_error([&] { read_image(path("rgb.png"), {.aspect = 1.0}); }, {f, "aspect ratio", "8x4"});
-  expect_error([&] { read_image(path("rgb.png"), {.width = 8, .height = 8}); }, {f, "expected a size of 8x8", "the file is 8x4"});
+  expect_error([&] { read_image(path("rgb.png"), {.width = 8, .height = 8}); },
+               {f, "expected a size of 8x8", "the file is 8x4"});
   {
     std::ofstream(path("garbage.png"), std::ios::binary) << "this is not an image at all, just some bytes\n";
   }
@@ -220,7 +229,8 @@ TEST_F(ImageIO, BadInputsNameTheFile) {
   const Tensor rgba = quantised(4, 2, 2, 255, 10);
   expect_error([&] { write_image(path("x.bmp"), rgba); }, {"x.bmp", "unsupported extension"});
   expect_error([&] { write_image(path("x.jpg"), rgba); }, {"x.jpg", "JPEG holds 1 or 3 channels"});
-  expect_error([&] { write_image(path("x.jpg"), quantised(3, 2, 2, 255, 1), {.format = PixelFormat::uint16}); }, {"x.jpg", "sample type"});
+  expect_error([&] { write_image(path("x.jpg"), quantised(3, 2, 2, 255, 1), {.format = PixelFormat::uint16}); },
+               {"x.jpg", "sample type"});
   expect_error([&] { write_image(path("x.png"), rgba, {.format = PixelFormat::half}); }, {"x.png", "sample type"});
   expect_error([&] { write_image(path("x.exr"), rgba, {.format = PixelFormat::uint8}); }, {"x.exr", "sample type"});
   expect_error([&] { write_image(path("no/such/x.png"), rgba); }, {"x.png", "does not exist"});
@@ -241,7 +251,8 @@ TEST_F(ImageIO, ReadsTheSharedScanTextures) {
   const ImageInfo info = probe_image(col);
   EXPECT_EQ(info.width, 1024);
   EXPECT_EQ(info.height, 1024);
-  const Tensor img = read_image(col, {.file = ColorEncoding::srgb, .tensor = ColorEncoding::linear, .channels = 3, .aspect = 1.0});
+  const Tensor img =
+      read_image(col, {.file = ColorEncoding::srgb, .tensor = ColorEncoding::linear, .channels = 3, .aspect = 1.0});
   EXPECT_EQ(img.shape(), (Shape{3, 1024, 1024}));
 }
 

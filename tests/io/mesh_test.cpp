@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "framework/core/error.h"
 #include "tests/support/op_check.h"
 
@@ -19,7 +21,8 @@ namespace fs = std::filesystem;
 class MeshIO : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hf-mesh-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    const char* test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::temp_directory_path() / ("hf-mesh-test-" + std::to_string(::getpid()) + "-" + test);
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -36,7 +39,8 @@ void expect_error(const std::function<void()>& f, const std::vector<std::string>
     f();
     ADD_FAILURE() << "expected an hf::Error containing '" << parts.front() << "'";
   } catch (const Error& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << "\n  lacks: " << p;
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << "\n  lacks: " << p;
   }
 }
 
@@ -183,7 +187,8 @@ TEST_F(MeshIO, TopologyCheckNamesTheFirstMismatch) {
   EXPECT_NO_THROW(check_same_topology(b, a));
   b.positions.push_back({0, 0, 0});
   expect_error([&] { check_same_topology(b, a, "scan.obj"); },
-               {"scan.obj does not match the template's topology", "vertex count differs: the mesh has 5, the template 4"});
+               {"scan.obj does not match the template's topology",
+                "vertex count differs: the mesh has 5, the template 4"});
   b = a;
   b.faces.pop_back();
   EXPECT_EQ(topology_mismatch(b, a), "face count differs: the mesh has 1, the template 2");
@@ -195,7 +200,8 @@ TEST_F(MeshIO, TopologyCheckNamesTheFirstMismatch) {
 TEST_F(MeshIO, BadInputsNameTheFile) {
   expect_error([&] { read_mesh(dir_ / "missing.obj"); }, {"read_mesh", "missing.obj", "no such file"});
   expect_error([&] { read_mesh(write_text("m.stl", "solid x\n")); }, {"m.stl", "unsupported extension"});
-  expect_error([&] { read_mesh(write_text("g.ply", "\x7f\x45garbage bytes \x01\x02\x03\n")); }, {"g.ply", "cannot read it as a mesh"});
+  expect_error([&] { read_mesh(write_text("g.ply", "\x7f\x45garbage bytes \x01\x02\x03\n")); },
+               {"g.ply", "cannot read it as a mesh"});
   expect_error([&] { read_mesh(write_text("g.obj", "\x01\x02 nothing here\n")); }, {"g.obj", "no faces"});
   expect_error([&] { read_mesh(write_text("v.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 2\nf 1 2 3\n")); },
                {"v.obj", "declares 4 vertices and 1 faces, OpenMesh built 3 and 1", "could not parse"});
@@ -203,8 +209,10 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
   const std::string fan = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
   testing::internal::CaptureStderr();
   testing::internal::CaptureStdout();
-  expect_error([&] { read_mesh(write_text("nm.obj", fan)); }, {"nm.obj", "declares 5 vertices and 3 faces, OpenMesh built 8 and 3", "non-manifold", "complex edge"});
-  expect_error([&] { read_mesh(write_text("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")); }, {"bad.obj", "declares 3 vertices and 1 faces, OpenMesh built 3 and 0", "dropped", "invalid vertex index"});
+  expect_error([&] { read_mesh(write_text("nm.obj", fan)); },
+               {"nm.obj", "declares 5 vertices and 3 faces, OpenMesh built 8 and 3", "non-manifold", "complex edge"});
+  expect_error([&] { read_mesh(write_text("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")); },
+               {"bad.obj", "declares 3 vertices and 1 faces, OpenMesh built 3 and 0", "dropped", "invalid vertex"});
   expect_error([&] { read_mesh(write_text("rep.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n")); }, {"rep.obj"});
   const std::string out = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();

@@ -145,8 +145,17 @@ Tensor read_image(const fs::path& path, const ImageReadOptions& opt) {
   if (!in->read_image(0, 0, 0, static_cast<int>(c), type, buffer))
     HF_FAIL("read_image: ", quoted(path), ": cannot decode its pixels (", one_line(in->geterror()), ")");
   in->close();
-  if (u8)
-    for (size_t i = 0; i < n; ++i) hwc[i] = static_cast<float>(c8[i]) / 255.0f;
+  if (u8) {
+    // 256 codes: one table per channel kind instead of a pow per pixel (same values as transcode_colour).
+    float colour[256], plain[256];
+    for (int k = 0; k < 256; ++k) {
+      plain[k] = static_cast<float>(k) / 255.0f;
+      colour[k] = static_cast<float>(transcode(plain[k], opt.file, opt.tensor));
+    }
+    for (size_t i = 0; i < n; ++i)
+      hwc[i] = (is_alpha(static_cast<int64_t>(i % static_cast<size_t>(c)), c) ? plain : colour)[c8[i]];
+    return from_interleaved(hwc, c, h, w);
+  }
   if (u16)
     for (size_t i = 0; i < n; ++i) hwc[i] = static_cast<float>(c16[i]) / 65535.0f;
   transcode_colour(hwc, c, opt.file, opt.tensor);

@@ -122,7 +122,8 @@ ElementCounts count_elements(const fs::path& path, bool obj) {
 
 fs::path temp_sibling(const fs::path& target) {
   static std::atomic<uint64_t> counter{0};
-  const std::string name = detail::concat(".", target.filename().string(), ".tmp-", ::getpid(), "-", counter.fetch_add(1));
+  const std::string name =
+      detail::concat(".", target.filename().string(), ".tmp-", ::getpid(), "-", counter.fetch_add(1));
   return target.parent_path() / name;
 }
 
@@ -174,7 +175,8 @@ TriMesh read_mesh(const fs::path& path) {
   HF_CHECK(fs::exists(path, ec), "read_mesh: ", quoted(path), ": no such file");
   HF_CHECK(fs::is_regular_file(path, ec), "read_mesh: ", quoted(path), ": not a regular file");
   const std::string ext = lower_extension(path);
-  HF_CHECK(ext == ".obj" || ext == ".ply", "read_mesh: ", quoted(path), ": unsupported extension (expected .obj or .ply)");
+  HF_CHECK(ext == ".obj" || ext == ".ply", "read_mesh: ", quoted(path),
+           ": unsupported extension (expected .obj or .ply)");
   const ElementCounts declared = count_elements(path, ext == ".obj");
 
   OMesh m;
