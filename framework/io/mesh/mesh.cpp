@@ -36,32 +36,79 @@ std::string lower_extension(const fs::path& p) {
   return e;
 }
 
-// Sends OpenMesh's omerr/omlog/omout to a string for the guard's lifetime (they go to std::cerr/cout otherwise).
+// OpenMesh's omerr/omlog/omout go to one process-wide router: into the active capture while read_mesh runs, to
+// std::cerr / std::cout otherwise, as OpenMesh would. The router is installed once, because mostream::disconnect
+// does not free its target (connecting and disconnecting per read would leak).
+class LogRouter : public std::streambuf {
+ public:
+  explicit LogRouter(std::ostream* fallback) : fallback_(fallback) {}  // nullptr: drop
+  void capture_into(std::string* text) { capture_ = text; }  // under openmesh_mutex()
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+      const char c = traits_type::to_char_type(ch);
+      xsputn(&c, 1);
+    }
+    return traits_type::not_eof(ch);
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    if (capture_) capture_->append(s, static_cast<size_t>(n));
+    else if (fallback_) fallback_->write(s, n);
+    return n;
+  }
+
+ private:
+  std::ostream* fallback_;
+  std::string* capture_ = nullptr;
+};
+
+struct LogRouters {
+  LogRouter* bufs[3];
+  std::ostream* streams[3];
+};
+
+OpenMesh::mostream& openmesh_stream(int i) { return i == 0 ? omerr() : i == 1 ? omlog() : omout(); }
+
+// Installed on first use; never destroyed (OpenMesh's static streams may flush into them at exit).
+LogRouters& log_routers() {
+  static LogRouters* r = [] {
+    auto* routers = new LogRouters;
+    for (int i = 0; i < 3; ++i) {
+      OpenMesh::mostream& s = openmesh_stream(i);
+      const bool to_cerr = s.disconnect(std::cerr);
+      const bool to_cout = s.disconnect(std::cout);
+      routers->bufs[i] = new LogRouter(to_cerr ? &std::cerr : to_cout ? &std::cout : nullptr);
+      routers->streams[i] = new std::ostream(routers->bufs[i]);
+      s.connect(*routers->streams[i]);
+    }
+    return routers;
+  }();
+  return *r;
+}
+
+// Collects what OpenMesh logs for the guard's lifetime; hold openmesh_mutex() around it.
 class CaptureOpenMeshLog {
  public:
-  CaptureOpenMeshLog() {
+  CaptureOpenMeshLog() : routers_(log_routers()) {
     for (int i = 0; i < 3; ++i) {
-      OpenMesh::mostream& s = stream(i);
-      had_cerr_[i] = s.disconnect(std::cerr);
-      had_cout_[i] = s.disconnect(std::cout);
-      s.connect(text_);
+      enabled_[i] = openmesh_stream(i).is_enabled();
+      openmesh_stream(i).enable();
+      routers_.bufs[i]->capture_into(&text_);
     }
   }
   ~CaptureOpenMeshLog() {
     for (int i = 0; i < 3; ++i) {
-      OpenMesh::mostream& s = stream(i);
-      s.flush();
-      s.disconnect(text_);
-      if (had_cerr_[i]) s.connect(std::cerr);
-      if (had_cout_[i]) s.connect(std::cout);
+      openmesh_stream(i).flush();
+      routers_.bufs[i]->capture_into(nullptr);
+      if (!enabled_[i]) openmesh_stream(i).disable();
     }
   }
   // The captured lines joined into one, or "" when OpenMesh said nothing.
   std::string text() {
-    for (int i = 0; i < 3; ++i) stream(i).flush();
-    std::string s = text_.str();
+    for (int i = 0; i < 3; ++i) openmesh_stream(i).flush();
     std::string out;
-    std::istringstream lines(s);
+    std::istringstream lines(text_);
     for (std::string line; std::getline(lines, line);) {
       while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
       if (line.empty()) continue;
@@ -73,9 +120,9 @@ class CaptureOpenMeshLog {
   }
 
  private:
-  static OpenMesh::mostream& stream(int i) { return i == 0 ? omerr() : i == 1 ? omlog() : omout(); }
-  std::ostringstream text_;
-  bool had_cerr_[3] = {}, had_cout_[3] = {};
+  LogRouters& routers_;
+  std::string text_;
+  bool enabled_[3] = {};
 };
 
 // OpenMesh's streams and readers are process-wide; one reader at a time.
