@@ -138,6 +138,11 @@ TEST_F(MeshIO, ObjWriteKeepsVertexOrderAndReadsBackEqual) {
   EXPECT_EQ(got.faces, odd.faces);
   for (size_t t = 0; t < odd.faces.size(); ++t)
     for (int k = 0; k < 3; ++k) EXPECT_EQ(got.uvs[got.face_uvs[t][k]], odd.uvs[odd.face_uvs[t][k]]);
+  // Seamless OBJ with vt lines in another order than v: UVs come back per vertex.
+  const TriMesh flat = read_mesh(write_text("flat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5 0.5\nvt 0 0\nvt 1 0\n"
+                                                       "f 1/2 2/3 3/1\n"));
+  EXPECT_EQ(flat.uvs, (std::vector<std::array<float, 2>>{{0, 0}, {1, 0}, {0.5f, 0.5f}}));
+  EXPECT_EQ(flat.face_uvs, flat.faces);
   // Without UVs: plain `f v v v`.
   write_obj(dir_ / "plain.obj", two_triangles());
   const TriMesh plain = read_mesh(dir_ / "plain.obj");
@@ -145,7 +150,7 @@ TEST_F(MeshIO, ObjWriteKeepsVertexOrderAndReadsBackEqual) {
   EXPECT_FALSE(plain.has_uvs());
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
-  EXPECT_EQ(names.size(), 4u);  // cube, out, odd, plain: no temporaries left
+  EXPECT_EQ(names.size(), 5u);  // cube, out, odd, flat, plain: no temporaries left
   expect_error([&] { write_obj(dir_ / "no" / "x.obj", odd); }, {"write_obj", "x.obj", "does not exist"});
   TriMesh broken = odd;
   broken.faces[1][2] = 5;
@@ -231,7 +236,8 @@ TEST_F(MeshIO, ReadsTheSharedMeshes) {
     EXPECT_EQ(m.num_vertices(), 9279);
     EXPECT_EQ(m.num_faces(), 17684);
     ASSERT_TRUE(m.has_uvs());
-    EXPECT_LE(m.uvs.size(), 9279u);
+    EXPECT_EQ(m.uvs.size(), 9279u);  // no seams left: one UV per vertex, in vertex order
+    EXPECT_EQ(m.face_uvs, m.faces);
   }
   const fs::path ict = data / "ict-facekit" / "head_neutral.obj";
   if (fs::exists(ict)) {  // README: 11,248 vertices, 11,144 quads, 11,657 texture coordinates

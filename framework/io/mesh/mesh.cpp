@@ -298,6 +298,24 @@ TriMesh read_mesh(const fs::path& path) {
     }
   }
   if (vertex_uvs) out.face_uvs = out.faces;
+  if (corner_uvs) {
+    // No seams (every vertex used, each with one UV): store the UVs per vertex, as a PLY would.
+    std::vector<int32_t> uv_of(out.positions.size(), -1);
+    bool per_vertex = true;
+    for (size_t f = 0; f < out.faces.size() && per_vertex; ++f)
+      for (int k = 0; k < 3; ++k) {
+        int32_t& u = uv_of[static_cast<size_t>(out.faces[f][k])];
+        per_vertex = per_vertex && (u < 0 || u == out.face_uvs[f][k]);
+        u = out.face_uvs[f][k];
+      }
+    for (int32_t u : uv_of) per_vertex = per_vertex && u >= 0;
+    if (per_vertex) {
+      std::vector<std::array<float, 2>> uvs(out.positions.size());
+      for (size_t v = 0; v < uvs.size(); ++v) uvs[v] = out.uvs[static_cast<size_t>(uv_of[v])];
+      out.uvs = std::move(uvs);
+      out.face_uvs = out.faces;
+    }
+  }
   return out;
 }
 

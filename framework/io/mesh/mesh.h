@@ -6,9 +6,10 @@
 //   uvs       [T][2]  texture coordinates (u, v), v up (the OBJ convention: image row = (1 - v) * H);
 //   face_uvs  [F][3]  indices into uvs for the corners of each triangle (empty when the file has no UVs).
 // UV seams: a vertex may have several UVs (OBJ `f v/vt` with vt != v), so UVs are indexed per face corner.
-// OpenMesh keeps them per halfedge (values, not indices); the reader numbers the distinct (u, v) pairs in order of
-// first use by the faces, so two `vt` lines with the same value become one UV. A file with one UV per vertex (PLY
-// vertex u/v or s/t, or OBJ with vt == v) gives uvs[i] = UV of vertex i and face_uvs == faces.
+// OpenMesh keeps them per halfedge (values, not indices); with seams the reader numbers the distinct (u, v) pairs in
+// order of first use by the faces, so two `vt` lines with the same value become one UV. A mesh without seams (PLY
+// vertex u/v or s/t; an OBJ where every vertex is used and has one UV, like a glTF export) gets uvs[i] = UV of
+// vertex i and face_uvs == faces.
 // Polygons are triangulated as fans from their first corner: (a, b, c, d) -> (a, b, c), (a, c, d);
 // source_face[t] is the index of the file's face that triangle t came from.
 // Reading refuses (hf::Error naming the file) an unreadable file, a face OpenMesh cannot add (non-manifold edge or
