@@ -9,7 +9,8 @@
 // OpenMesh keeps them per halfedge (values, not indices); with seams the reader numbers the distinct (u, v) pairs in
 // order of first use by the faces, so two `vt` lines with the same value become one UV. A mesh without seams (PLY
 // vertex u/v or s/t; an OBJ where every vertex is used and has one UV, like a glTF export) gets uvs[i] = UV of
-// vertex i and face_uvs == faces.
+// vertex i and face_uvs == faces. PLY per-face `texcoord` lists (MeshLab's seam form) are not read by OpenMesh:
+// such a file comes back without UVs.
 // Polygons are triangulated as fans from their first corner: (a, b, c, d) -> (a, b, c), (a, c, d);
 // source_face[t] is the index of the file's face that triangle t came from.
 // Reading refuses (hf::Error naming the file) an unreadable file, a face OpenMesh cannot add (non-manifold edge or
