@@ -151,7 +151,7 @@ Tensor conv2d_weight_grad(const Tensor& x, const Tensor& gy, const Shape& weight
 
 // --- conv2d, conv_transpose2d -----------------------------------------------------------------------
 
-Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, Conv2dGeometry g) {
+Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g) {
   return add_bias("conv2d", conv2d_nobias(x, weight, g), bias);
 }
 

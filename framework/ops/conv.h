@@ -14,7 +14,8 @@ Conv2dGeometry conv_geometry(int64_t stride = 1, int64_t padding = 0, int64_t di
 
 // torch.nn.functional.conv2d: x [N, Cin, H, W], weight [Cout, Cin/groups, kh, kw], bias [Cout] or undefined
 // -> [N, Cout, Ho, Wo] with Ho = (H + 2 pad_h - dilation_h (kh - 1) - 1) / stride_h + 1.
-Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias = Tensor(), Conv2dGeometry g = {});
+// (Geometries are passed by reference: GCC 12.2 with AVX-512 miscompiles passing a constant one by value.)
+Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias = Tensor(), const Conv2dGeometry& g = {});
 
 // torch.nn.functional.conv_transpose2d: x [N, Cin, H, W], weight [Cin, Cout/groups, kh, kw], bias [Cout]
 // -> [N, Cout, Ho, Wo] with Ho = (H - 1) stride - 2 padding + dilation (kh - 1) + output_padding + 1.
