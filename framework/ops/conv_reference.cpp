@@ -4,6 +4,7 @@
 // the fast float32 route is oneDNN; the tests compare both against this.
 #include <Eigen/Core>
 #include <algorithm>
+#include <vector>
 
 #include "framework/core/threads.h"
 #include "framework/ops/conv_kernels.h"
@@ -48,17 +49,37 @@ Dims dims_of(const Shape& x, const Shape& w, const Conv2dGeometry& g, const char
   return d;
 }
 
+// A per-thread scratch buffer of at least n elements, kept between calls: the im2col columns of one unit (fresh
+// allocations of this size would cost a page fault per page).
+template <typename T>
+T* scratch(int64_t n) {
+  thread_local std::vector<T> buf;
+  if (static_cast<int64_t>(buf.size()) < n) buf.resize(n);
+  return buf.data();
+}
+
 // Weights and output gradients are read as row-major matrices.
 Tensor dense(const Tensor& t) { return t.is_contiguous() ? t : t.contiguous_copy(); }
 
-// The input element a kernel tap reads, or -1 in the padding: output pixel p = oy * wo + ox, tap (i, j).
+// Where kernel tap (i, j) of the output pixels [p0, p1) (p = oy * wo + ox) reads the input: calls
+// f(p - p0, iy, ix) for each pixel whose tap lands inside the input (the others read padding zeros). Walks one
+// output row at a time, so the in-range columns are found by arithmetic rather than tested pixel by pixel.
 struct Taps {
   const Dims& d;
   const Conv2dGeometry& g;
-  bool at(int64_t p, int64_t i, int64_t j, int64_t& iy, int64_t& ix) const {
-    iy = (p / d.wo) * g.stride_h - g.pad_h + i * g.dilation_h;
-    ix = (p % d.wo) * g.stride_w - g.pad_w + j * g.dilation_w;
-    return iy >= 0 && iy < d.h && ix >= 0 && ix < d.w;
+  template <typename F>
+  void each(int64_t p0, int64_t p1, int64_t i, int64_t j, F&& f) const {
+    const int64_t off = j * g.dilation_w - g.pad_w;  // ix = ox * stride_w + off
+    const int64_t first = off >= 0 ? 0 : (g.stride_w - 1 - off) / g.stride_w;
+    const int64_t last = d.w - 1 - off >= 0 ? (d.w - 1 - off) / g.stride_w + 1 : 0;  // one past
+    for (int64_t p = p0; p < p1;) {
+      const int64_t oy = p / d.wo, ox0 = p % d.wo, ox1 = std::min(d.wo, ox0 + (p1 - p));
+      const int64_t iy = oy * g.stride_h - g.pad_h + i * g.dilation_h;
+      if (iy >= 0 && iy < d.h)
+        for (int64_t ox = std::max(ox0, first); ox < std::min(ox1, last); ++ox)
+          f(p + (ox - ox0) - p0, iy, ox * g.stride_w + off);
+      p += ox1 - ox0;
+    }
   }
 };
 
@@ -66,26 +87,23 @@ struct Taps {
 // and output pixels [p0, p1); zero in the padding. x is read through its strides xs (any layout).
 template <typename T>
 void im2col(const T* x, const Shape& xs, const Dims& d, const Conv2dGeometry& g, int64_t n, int64_t c0, int64_t c1,
-            int64_t p0, int64_t p1, RowMat<T>& col) {
+            int64_t p0, int64_t p1, T* col) {
   const Taps taps{d, g};
   const int64_t np = p1 - p0;
-  col.resize((c1 - c0) * d.taps(), np);
+  std::fill(col, col + (c1 - c0) * d.taps() * np, T(0));
   for (int64_t c = c0; c < c1; ++c) {
     const T* xc = x + n * xs[0] + c * xs[1];
     for (int64_t i = 0; i < d.kh; ++i)
       for (int64_t j = 0; j < d.kw; ++j) {
-        T* row = col.data() + (((c - c0) * d.kh + i) * d.kw + j) * np;
-        for (int64_t p = p0; p < p1; ++p) {
-          int64_t iy, ix;
-          row[p - p0] = taps.at(p, i, j, iy, ix) ? xc[iy * xs[2] + ix * xs[3]] : T(0);
-        }
+        T* row = col + (((c - c0) * d.kh + i) * d.kw + j) * np;
+        taps.each(p0, p1, i, j, [&](int64_t q, int64_t iy, int64_t ix) { row[q] = xc[iy * xs[2] + ix * xs[3]]; });
       }
   }
 }
 
 // The adjoint of im2col: gx[n, c, tap (i, j) of p] += col[...] into the contiguous NCHW gradient gx.
 template <typename T>
-void col2im(const RowMat<T>& col, const Dims& d, const Conv2dGeometry& g, int64_t n, int64_t c0, int64_t c1,
+void col2im(const T* col, const Dims& d, const Conv2dGeometry& g, int64_t n, int64_t c0, int64_t c1,
             int64_t p0, int64_t p1, T* gx) {
   const Taps taps{d, g};
   const int64_t np = p1 - p0;
@@ -93,11 +111,8 @@ void col2im(const RowMat<T>& col, const Dims& d, const Conv2dGeometry& g, int64_
     T* gc = gx + (n * d.c + c) * d.h * d.w;
     for (int64_t i = 0; i < d.kh; ++i)
       for (int64_t j = 0; j < d.kw; ++j) {
-        const T* row = col.data() + (((c - c0) * d.kh + i) * d.kw + j) * np;
-        for (int64_t p = p0; p < p1; ++p) {
-          int64_t iy, ix;
-          if (taps.at(p, i, j, iy, ix)) gc[iy * d.w + ix] += row[p - p0];
-        }
+        const T* row = col + (((c - c0) * d.kh + i) * d.kw + j) * np;
+        taps.each(p0, p1, i, j, [&](int64_t q, int64_t iy, int64_t ix) { gc[iy * d.w + ix] += row[q]; });
       }
   }
 }
@@ -118,10 +133,11 @@ Tensor reference_forward(const Tensor& x, const Tensor& w_in, const Conv2dGeomet
     parallel_for(d.n * d.groups * pb, [&](int64_t u) {
       const int64_t n = u / (d.groups * pb), grp = (u / pb) % d.groups;
       const int64_t p0 = (u % pb) * kPixels, p1 = std::min(P, p0 + kPixels);
-      RowMat<T> col;
+      T* col = scratch<T>(d.cg * d.taps() * (p1 - p0));
       im2col(px, x.strides(), d, g, n, grp * d.cg, (grp + 1) * d.cg, p0, p1, col);
+      Eigen::Map<const RowMat<T>> cols(col, d.cg * d.taps(), p1 - p0);
       Eigen::Map<RowMat<T>, 0, Outer> out(py + (n * d.oc + grp * d.og) * P + p0, d.og, p1 - p0, Outer(P));
-      out.noalias() = W.middleRows(grp * d.og, d.og) * col;
+      out.noalias() = W.middleRows(grp * d.og, d.og) * cols;
     }, d.work() >= kParallelWork);
   });
   return y;
@@ -147,11 +163,11 @@ Tensor reference_backward_input(const Tensor& gy_in, const Tensor& w_in, const S
       const int64_t n = u / (d.groups * cb), grp = (u / cb) % d.groups;
       const int64_t c0 = grp * d.cg + (u % cb) * kChannels, c1 = std::min((grp + 1) * d.cg, c0 + kChannels);
       const auto Wt = W.block(grp * d.og, (c0 - grp * d.cg) * d.taps(), d.og, (c1 - c0) * d.taps()).transpose();
-      RowMat<T> col;
+      T* col = scratch<T>((c1 - c0) * d.taps() * std::min(P, kPixels));
       for (int64_t b = 0; b < pb; ++b) {
         const int64_t p0 = b * kPixels, p1 = std::min(P, p0 + kPixels);
         Eigen::Map<const RowMat<T>, 0, Outer> G(pgy + (n * d.oc + grp * d.og) * P + p0, d.og, p1 - p0, Outer(P));
-        col.noalias() = Wt * G;
+        Eigen::Map<RowMat<T>>(col, (c1 - c0) * d.taps(), p1 - p0).noalias() = Wt * G;
         col2im(col, d, g, n, c0, c1, p0, p1, pgx);
       }
     }, d.work() >= kParallelWork);
@@ -179,13 +195,13 @@ Tensor reference_backward_weight(const Tensor& x, const Tensor& gy_in, const Sha
       const int64_t grp = u / cb;
       const int64_t c0 = grp * d.cg + (u % cb) * kChannels, c1 = std::min((grp + 1) * d.cg, c0 + kChannels);
       auto slab = GW.block(grp * d.og, (c0 - grp * d.cg) * d.taps(), d.og, (c1 - c0) * d.taps());
-      RowMat<T> col;
+      T* col = scratch<T>((c1 - c0) * d.taps() * std::min(P, kPixels));
       for (int64_t n = 0; n < d.n; ++n)
         for (int64_t b = 0; b < pb; ++b) {
           const int64_t p0 = b * kPixels, p1 = std::min(P, p0 + kPixels);
           im2col(px, x.strides(), d, g, n, c0, c1, p0, p1, col);
           Eigen::Map<const RowMat<T>, 0, Outer> G(pgy + (n * d.oc + grp * d.og) * P + p0, d.og, p1 - p0, Outer(P));
-          slab.noalias() += G * col.transpose();
+          slab.noalias() += G * Eigen::Map<const RowMat<T>>(col, (c1 - c0) * d.taps(), p1 - p0).transpose();
         }
     }, d.work() >= kParallelWork);
   });
