@@ -186,6 +186,16 @@ TEST(Conv2d, StridedInputsAreReadThroughTheirStrides) {
   }, {xl, test::uniform64({2, 2, 3, 3}, 10)});
 }
 
+TEST(Conv2d, EmptyBatch) {
+  Tensor x = Tensor::zeros({0, 3, 5, 5}, DType::f64).set_requires_grad(true);
+  Tensor w = test::uniform64({4, 3, 3, 3}, 1);
+  Tensor y = conv2d(x, w, Tensor(), conv_geometry(2, 1));
+  EXPECT_EQ(y.shape(), Shape({0, 4, 3, 3}));
+  Tensors g = grad({sum(y)}, {x, w});
+  EXPECT_EQ(g[0].shape(), x.shape());
+  EXPECT_EQ(g[1].to_vector<double>(), std::vector<double>(w.numel(), 0.0));
+}
+
 TEST(Conv2d, ResultsDoNotDependOnTheThreadCount) {
   Generator gen(3);
   Tensor x = Tensor::randn({3, 20, 18, 18}, gen), w = Tensor::randn({8, 10, 3, 3}, gen);
