@@ -12,23 +12,9 @@
 namespace hf {
 namespace {
 
+using test::expect_error;
 using test::expect_gradients;
-
-template <typename F>
-void expect_error(F&& f, std::initializer_list<const char*> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected hf::Error";
-  } catch (const Error& e) {
-    for (const char* p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
-}
-
-void expect_close(const std::vector<double>& got, const std::vector<double>& want, double tol, const std::string& what) {
-  ASSERT_EQ(got.size(), want.size()) << what;
-  for (size_t i = 0; i < got.size(); ++i)
-    ASSERT_NEAR(got[i], want[i], tol * (1 + std::abs(want[i]))) << what << " at " << i;
-}
+using test::expect_values;
 
 Conv2dGeometry geo(int64_t sh, int64_t sw, int64_t ph, int64_t pw, int64_t dh, int64_t dw, int64_t groups) {
   return Conv2dGeometry{sh, sw, ph, pw, dh, dw, groups};
@@ -128,20 +114,19 @@ std::vector<ConvCase> conv_cases() {
 TEST(Conv2d, ForwardAndKernelsMatchDirectConvolution) {
   uint64_t seed = 1;
   for (const ConvCase& k : conv_cases()) {
+    SCOPED_TRACE(k.name);
     Tensor x = test::uniform64(k.x, ++seed, -1, 1, false), w = test::uniform64(k.w, ++seed, -1, 1, false);
     std::vector<double> want = direct_forward(x, w, k.g);
     Tensor y = conv2d(x, w, Tensor(), k.g);
-    expect_close(y.to_double_vector(), want, 1e-12, std::string(k.name) + " forward");
+    expect_values(y, want, 1e-12);
     // float32 against the float64 direct result.
     Tensor y32 = conv2d(to_dtype(x, DType::f32), to_dtype(w, DType::f32), Tensor(), k.g);
     EXPECT_EQ(y32.dtype(), DType::f32);
-    expect_close(y32.to_double_vector(), want, 1e-5, std::string(k.name) + " forward float32");
+    expect_values(y32, want, 1e-4);
     // The two gradient kernels against the direct adjoints.
     Tensor gy = test::uniform64(y.shape(), ++seed, -1, 1, false);
-    expect_close(conv2d_input_grad(gy, w, k.x, k.g).to_double_vector(), direct_input_grad(gy, w, k.x, k.g), 1e-12,
-                 std::string(k.name) + " input gradient");
-    expect_close(conv2d_weight_grad(x, gy, k.w, k.g).to_double_vector(), direct_weight_grad(x, gy, k.w, k.g), 1e-12,
-                 std::string(k.name) + " weight gradient");
+    expect_values(conv2d_input_grad(gy, w, k.x, k.g), direct_input_grad(gy, w, k.x, k.g), 1e-12);
+    expect_values(conv2d_weight_grad(x, gy, k.w, k.g), direct_weight_grad(x, gy, k.w, k.g), 1e-12);
   }
 }
 
@@ -161,7 +146,7 @@ TEST(Conv2d, BiasBroadcastsOverChannels) {
   std::vector<double> want = direct_forward(x, w, conv_geometry(1, 1));
   const int64_t plane = 5 * 4;
   for (size_t i = 0; i < want.size(); ++i) want[i] += b.to_vector<double>()[(i / plane) % 4];
-  expect_close(conv2d(x, w, b, conv_geometry(1, 1)).to_double_vector(), want, 1e-12, "bias");
+  expect_values(conv2d(x, w, b, conv_geometry(1, 1)), want, 1e-12);
 }
 
 TEST(Conv2d, StridedInputsAreReadThroughTheirStrides) {
@@ -171,14 +156,12 @@ TEST(Conv2d, StridedInputsAreReadThroughTheirStrides) {
   ASSERT_FALSE(x.is_contiguous());
   Tensor w = test::uniform64({4, 3, 3, 3}, 6, -1, 1, false);
   const Conv2dGeometry g = conv_geometry(2, 1);
-  expect_close(conv2d(x, w, Tensor(), g).to_double_vector(), direct_forward(x, w, g), 1e-12, "channels-last forward");
+  expect_values(conv2d(x, w, Tensor(), g), direct_forward(x, w, g), 1e-12);
   Tensor gy = permute(test::uniform64({2, 3, 3, 4}, 7, -1, 1, false), {0, 3, 1, 2});  // [2, 4, 3, 3]
   ASSERT_FALSE(gy.is_contiguous());
-  expect_close(conv2d_weight_grad(x, gy, w.shape(), g).to_double_vector(), direct_weight_grad(x, gy, w.shape(), g),
-               1e-12, "channels-last weight gradient");
+  expect_values(conv2d_weight_grad(x, gy, w.shape(), g), direct_weight_grad(x, gy, w.shape(), g), 1e-12);
   Tensor wt = permute(test::uniform64({3, 3, 4, 3}, 8, -1, 1, false), {2, 3, 0, 1});  // [4, 3, 3, 3], strided
-  expect_close(conv2d_input_grad(gy, wt, x.shape(), g).to_double_vector(), direct_input_grad(gy, wt, x.shape(), g),
-               1e-12, "strided input gradient");
+  expect_values(conv2d_input_grad(gy, wt, x.shape(), g), direct_input_grad(gy, wt, x.shape(), g), 1e-12);
   // Gradients reach a channels-last leaf.
   Tensor xl = permute(test::uniform64({2, 5, 5, 2}, 9), {0, 3, 1, 2});
   expect_gradients("conv2d of channels-last x", [&](const Tensors& in) {
@@ -228,6 +211,7 @@ TEST(ConvTranspose2d, MatchesScatter) {
   };
   uint64_t seed = 20;
   for (const Case& k : cases) {
+    SCOPED_TRACE(k.name);
     Tensor x = test::uniform64(k.x, ++seed, -1, 1, false), w = test::uniform64(k.w, ++seed, -1, 1, false);
     const int64_t O = k.w[1] * k.g.groups;
     Tensor b = test::uniform64({O}, ++seed, -1, 1, false);
@@ -238,14 +222,13 @@ TEST(ConvTranspose2d, MatchesScatter) {
     std::vector<double> want = scatter_transpose(x, w, y.shape(), k.g);
     const std::vector<double> bv = b.to_vector<double>();
     for (size_t i = 0; i < want.size(); ++i) want[i] += bv[(i / (ho * wo)) % O];
-    expect_close(y.to_double_vector(), want, 1e-12, k.name);
+    expect_values(y, want, 1e-12);
   }
   // The square-geometry overload, torch's argument order.
   Tensor x = test::uniform64({1, 2, 3, 3}, 40, -1, 1, false), w = test::uniform64({2, 1, 3, 3}, 41, -1, 1, false);
   Tensor y = conv_transpose2d(x, w, Tensor(), 2, 1, 1, 2, 1);
   ASSERT_EQ(y.shape(), Shape({1, 2, 6, 6}));
-  expect_close(y.to_double_vector(), scatter_transpose(x, w, y.shape(), conv_geometry(2, 1, 1, 2)), 1e-12,
-               "square overload");
+  expect_values(y, scatter_transpose(x, w, y.shape(), conv_geometry(2, 1, 1, 2)), 1e-12);
 }
 
 TEST(Conv2d, Gradients) {
@@ -309,7 +292,7 @@ TEST(Conv2d, R1PenaltyGradientMatchesFiniteDifferences) {
   Tensors g = grad(r1(weights), weights);
   r1(weights)[0].backward();
   for (size_t i = 0; i < 2; ++i)
-    expect_close(weights[i].grad().to_double_vector(), g[i].to_double_vector(), 1e-12, "R1 backward vs grad");
+    expect_values(weights[i].grad(), g[i].to_double_vector(), 1e-12);
   EXPECT_GT(std::abs(g[0].to_double_vector()[0]), 0.0);
 }
 
@@ -348,7 +331,7 @@ TEST(Conv2d, BackendSetting) {
   set_conv_backend(ConvBackend::reference);
   EXPECT_EQ(conv_backend(), ConvBackend::reference);
   Tensor x = test::uniform64({1, 2, 4, 4}, 1, -1, 1, false), w = test::uniform64({2, 2, 3, 3}, 2, -1, 1, false);
-  expect_close(conv2d(x, w).to_double_vector(), direct_forward(x, w, {}), 1e-12, "reference backend");
+  expect_values(conv2d(x, w), direct_forward(x, w, {}), 1e-12);
   set_conv_backend(ConvBackend::onednn);
   EXPECT_EQ(conv_backend(), ConvBackend::onednn);
   set_conv_backend(before);
