@@ -26,6 +26,7 @@ packages=(
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev     # bench/ (headforge-bench)
   libcli11-dev         # the headforge CLI
+  libdnnl-dev          # oneDNN: the fast convolution kernels (ops/conv_onednn.cpp)
 )
 
 missing=()

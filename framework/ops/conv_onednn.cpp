@@ -1,0 +1,345 @@
+// oneDNN (2.x API) convolution kernels, float32. Activations are handed to oneDNN as channels-last (NHWC), the
+// layout its fastest CPU implementations (brgconv / jit avx512) read and write without reorders: a channels-last
+// tensor is passed as is, any other layout is reordered into a channels-last copy once, and every output
+// activation comes back channels-last, so a network stays channels-last from layer to layer. Weights are given to
+// the primitive as format_tag::any and reordered into its blocked layout per call (they are small). Primitive
+// descriptors and primitives are cached by shape and geometry, since creating them costs milliseconds.
+#include <oneapi/dnnl/dnnl.hpp>
+
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "framework/ops/conv_kernels.h"
+
+namespace hf {
+
+// Weak so this branch links before the reference kernels are merged; the reference defines it strongly.
+const ConvKernels& conv_reference_kernels() __attribute__((weak));
+
+namespace {
+
+using dnnl::memory;
+using tag = memory::format_tag;
+using dt = memory::data_type;
+
+dnnl::engine& cpu_engine() {
+  static dnnl::engine eng(dnnl::engine::kind::cpu, 0);
+  return eng;
+}
+
+// A stream per calling thread: oneDNN CPU streams are cheap and this keeps concurrent calls independent.
+dnnl::stream& cpu_stream() {
+  thread_local dnnl::stream s(cpu_engine());
+  return s;
+}
+
+// Scratchpads are user-managed (one growing buffer per thread), so one cached primitive may run on several
+// threads at once.
+dnnl::memory scratchpad(const memory::desc& md) {
+  struct Buf {
+    void* p = nullptr;
+    size_t n = 0;
+    ~Buf() { std::free(p); }
+  };
+  thread_local Buf buf;
+  const size_t need = md.get_size();
+  if (need > buf.n) {
+    std::free(buf.p);
+    buf.n = (need + 4095) / 4096 * 4096;
+    buf.p = std::aligned_alloc(64, buf.n);
+    HF_CHECK(buf.p != nullptr, "conv (onednn): out of memory for a ", need, "-byte scratchpad");
+  }
+  return memory(md, cpu_engine(), buf.p);
+}
+
+dnnl::primitive_attr user_scratchpad() {
+  dnnl::primitive_attr a;
+  a.set_scratchpad_mode(dnnl::scratchpad_mode::user);
+  return a;
+}
+
+// Geometry of one call, normalised to oneDNN's conventions; also the primitive-cache key.
+struct Geo {
+  int64_t n, ci, h, w, co, kh, kw, ho, wo;
+  Conv2dGeometry g;
+  std::vector<int64_t> key(int kind) const {
+    return {kind, n, ci, h, w, co, kh, kw, g.stride_h, g.stride_w, g.pad_h, g.pad_w, g.dilation_h, g.dilation_w, g.groups};
+  }
+  memory::dims src() const { return {n, ci, h, w}; }
+  memory::dims dst() const { return {n, co, ho, wo}; }
+  memory::dims wei() const {
+    if (g.groups == 1) return {co, ci, kh, kw};
+    return {g.groups, co / g.groups, ci / g.groups, kh, kw};
+  }
+  memory::dims strides() const { return {g.stride_h, g.stride_w}; }
+  memory::dims dilates() const { return {g.dilation_h - 1, g.dilation_w - 1}; }
+  memory::dims pad() const { return {g.pad_h, g.pad_w}; }
+};
+
+Geo make_geo(const char* op, const Shape& xs, const Shape& ws, const Conv2dGeometry& g) {
+  HF_CHECK(xs.size() == 4 && ws.size() == 4, op, ": expected 4-D input and weight, got ", xs.size(), "-D and ",
+           ws.size(), "-D");
+  HF_CHECK(g.groups >= 1 && xs[1] % g.groups == 0 && ws[0] % g.groups == 0 && ws[1] * g.groups == xs[1], op,
+           ": channels do not match groups=", g.groups, " (input channels ", xs[1], ", weight [", ws[0], ",", ws[1],
+           ",..])");
+  HF_CHECK(g.stride_h >= 1 && g.stride_w >= 1 && g.dilation_h >= 1 && g.dilation_w >= 1 && g.pad_h >= 0 &&
+               g.pad_w >= 0,
+           op, ": stride and dilation must be >= 1 and padding >= 0");
+  Geo r{xs[0], xs[1], xs[2], xs[3], ws[0], ws[2], ws[3], 0, 0, g};
+  r.ho = conv_out_size(r.h, r.kh, g.stride_h, g.pad_h, g.dilation_h);
+  r.wo = conv_out_size(r.w, r.kw, g.stride_w, g.pad_w, g.dilation_w);
+  HF_CHECK(r.ho >= 1 && r.wo >= 1, op, ": kernel larger than the padded input (input ", r.h, "x", r.w, ", kernel ",
+           r.kh, "x", r.kw, ")");
+  return r;
+}
+
+bool dims_match(const Shape& a, const memory::dims& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+
+// Channels-last strides (H·W·C, 1, W·C, C) of an NCHW shape.
+Shape nhwc_strides(const Shape& s) { return {s[2] * s[3] * s[1], 1, s[3] * s[1], s[1]}; }
+
+// Whether the strides equal `want` on every axis of size > 1 (the stride of a size-1 axis is irrelevant).
+bool same_layout(const Tensor& t, const Shape& want) {
+  for (size_t i = 0; i < want.size(); ++i)
+    if (t.shape()[i] > 1 && t.strides()[i] != want[i]) return false;
+  return true;
+}
+
+// A fresh dense channels-last tensor of an NCHW shape.
+Tensor empty_nhwc(const Shape& s) {
+  Tensor base = Tensor::empty({shape_numel(s)}, DType::f32);
+  return Tensor::make_view(base.storage(), 0, s, nhwc_strides(s), DType::f32);
+}
+
+// The activation `t` as channels-last memory: the tensor itself when it already is, else a reordered copy
+// (kept alive by `keep`).
+memory nhwc_memory(const Tensor& t, Tensor& keep) {
+  const memory::dims d(t.shape().begin(), t.shape().end());
+  const memory::desc want(d, dt::f32, tag::nhwc);
+  if (same_layout(t, nhwc_strides(t.shape()))) return memory(want, cpu_engine(), t.data<float>());
+  keep = empty_nhwc(t.shape());
+  memory dst(want, cpu_engine(), keep.data<float>());
+  bool positive = true;
+  for (size_t i = 0; i < t.shape().size(); ++i) positive = positive && (t.shape()[i] == 1 || t.strides()[i] > 0);
+  if (!positive) {  // broadcast (stride-0) views: oneDNN descriptors cannot describe them
+    keep.copy_(t);
+    return dst;
+  }
+  memory::dims st(t.strides().begin(), t.strides().end());
+  for (size_t i = 0; i < st.size(); ++i)
+    if (t.shape()[i] == 1) st[i] = 1;
+  memory src(memory::desc(d, dt::f32, st), cpu_engine(), t.data<float>());
+  dnnl::reorder(src, dst).execute(cpu_stream(), src, dst);
+  return dst;
+}
+
+// Weight memory in the tensor's own layout ([Cout, Cin/g, kh, kw], grouped as goihw), any positive strides.
+memory weight_user_memory(const Tensor& w, const Geo& geo, Tensor& keep) {
+  const Tensor* src = &w;
+  bool positive = true;
+  for (size_t i = 0; i < 4; ++i) positive = positive && (w.shape()[i] == 1 || w.strides()[i] > 0);
+  if (!positive) {
+    keep = w.contiguous_copy();
+    src = &keep;
+  }
+  Shape s = src->strides();
+  for (size_t i = 0; i < 4; ++i)
+    if (src->shape()[i] == 1) s[i] = 1;
+  memory::dims st;
+  if (geo.g.groups == 1) {
+    st = {s[0], s[1], s[2], s[3]};
+  } else {
+    st = {s[0] * (geo.co / geo.g.groups), s[0], s[1], s[2], s[3]};
+  }
+  return memory(memory::desc(geo.wei(), dt::f32, st), cpu_engine(), src->data<float>());
+}
+
+// `user` converted to `want` (a reorder into a scratch buffer held by `hold`), or `user` itself when equal.
+memory as_desc(memory user, const memory::desc& want, std::unique_ptr<char[], void (*)(void*)>& hold) {
+  if (user.get_desc() == want) return user;
+  hold.reset(static_cast<char*>(std::aligned_alloc(64, (want.get_size() + 63) / 64 * 64)));
+  HF_CHECK(hold != nullptr, "conv (onednn): out of memory for a weight reorder");
+  memory m(want, cpu_engine(), hold.get());
+  dnnl::reorder(user, m).execute(cpu_stream(), user, m);
+  return m;
+}
+
+using Hold = std::unique_ptr<char[], void (*)(void*)>;
+Hold no_hold() { return Hold(nullptr, std::free); }
+
+// Cached primitives, one entry per (kind, shape, geometry).
+struct Entry {
+  dnnl::convolution_forward::primitive_desc fwd_pd;
+  dnnl::primitive prim;
+  memory::desc wei_desc;  // the weights (or weight-gradient) layout the primitive uses
+  memory::desc scratch;
+};
+
+std::mutex cache_mutex;
+std::map<std::vector<int64_t>, std::shared_ptr<const Entry>>& cache() {
+  static std::map<std::vector<int64_t>, std::shared_ptr<const Entry>> m;
+  return m;
+}
+
+enum Kind { kFwd = 0, kBwdData = 1, kBwdWeights = 2 };
+
+dnnl::convolution_forward::primitive_desc forward_pd(const Geo& geo) {
+  const memory::desc src(geo.src(), dt::f32, tag::nhwc), dst(geo.dst(), dt::f32, tag::nhwc),
+      wei(geo.wei(), dt::f32, tag::any);
+  dnnl::convolution_forward::desc d(dnnl::prop_kind::forward_training, dnnl::algorithm::convolution_direct, src, wei,
+                                    dst, geo.strides(), geo.dilates(), geo.pad(), geo.pad());
+  return dnnl::convolution_forward::primitive_desc(d, user_scratchpad(), cpu_engine());
+}
+
+std::shared_ptr<const Entry> make_entry(Kind kind, const Geo& geo) {
+  auto e = std::make_shared<Entry>();
+  e->fwd_pd = forward_pd(geo);
+  const memory::desc src(geo.src(), dt::f32, tag::nhwc), dst(geo.dst(), dt::f32, tag::nhwc),
+      wei(geo.wei(), dt::f32, tag::any);
+  if (kind == kFwd) {
+    e->prim = dnnl::convolution_forward(e->fwd_pd);
+    e->wei_desc = e->fwd_pd.weights_desc();
+    e->scratch = e->fwd_pd.scratchpad_desc();
+  } else if (kind == kBwdData) {
+    dnnl::convolution_backward_data::desc d(dnnl::algorithm::convolution_direct, src, wei, dst, geo.strides(),
+                                            geo.dilates(), geo.pad(), geo.pad());
+    dnnl::convolution_backward_data::primitive_desc pd(d, user_scratchpad(), cpu_engine(), e->fwd_pd);
+    e->prim = dnnl::convolution_backward_data(pd);
+    e->wei_desc = pd.weights_desc();
+    e->scratch = pd.scratchpad_desc();
+  } else {
+    dnnl::convolution_backward_weights::desc d(dnnl::algorithm::convolution_direct, src, wei, dst, geo.strides(),
+                                               geo.dilates(), geo.pad(), geo.pad());
+    dnnl::convolution_backward_weights::primitive_desc pd(d, user_scratchpad(), cpu_engine(), e->fwd_pd);
+    e->prim = dnnl::convolution_backward_weights(pd);
+    e->wei_desc = pd.diff_weights_desc();
+    e->scratch = pd.scratchpad_desc();
+  }
+  return e;
+}
+
+std::shared_ptr<const Entry> entry(Kind kind, const Geo& geo) {
+  const auto key = geo.key(kind);
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    auto it = cache().find(key);
+    if (it != cache().end()) return it->second;
+  }
+  auto e = make_entry(kind, geo);  // outside the lock: creation is slow and idempotent
+  std::lock_guard<std::mutex> lock(cache_mutex);
+  return cache().emplace(key, std::move(e)).first->second;
+}
+
+// Runs `body`, turning oneDNN's exceptions into hf::Error naming the op and shapes.
+template <typename F>
+auto guarded(const char* op, const Geo& geo, F&& body) {
+  try {
+    return body();
+  } catch (const dnnl::error& e) {
+    HF_FAIL(op, " (onednn): ", e.what(), " for input [", geo.n, ",", geo.ci, ",", geo.h, ",", geo.w, "], weight [",
+            geo.co, ",", geo.ci / geo.g.groups, ",", geo.kh, ",", geo.kw, "]");
+  }
+}
+
+void check_f32(const char* op, const Tensor& a, const Tensor& b) {
+  HF_CHECK(a.dtype() == DType::f32 && b.dtype() == DType::f32, op, " (onednn): expected float32 tensors, got ",
+           a.describe(), " and ", b.describe());
+}
+
+const ConvKernels& reference() {
+  HF_CHECK(&conv_reference_kernels != nullptr, "conv (onednn): float64 needs the reference kernels, not linked");
+  return conv_reference_kernels();
+}
+
+Tensor forward(const Tensor& x, const Tensor& w, const Conv2dGeometry& g) {
+  if (x.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().forward(x, w, g);
+  check_f32("conv2d", x, w);
+  const Geo geo = make_geo("conv2d", x.shape(), w.shape(), g);
+  return guarded("conv2d", geo, [&] {
+    auto e = entry(kFwd, geo);
+    Tensor xk, wk;
+    memory src = nhwc_memory(x, xk);
+    Hold wh = no_hold();
+    memory wei = as_desc(weight_user_memory(w, geo, wk), e->wei_desc, wh);
+    Tensor y = empty_nhwc({geo.n, geo.co, geo.ho, geo.wo});
+    memory dst(memory::desc(geo.dst(), dt::f32, tag::nhwc), cpu_engine(), y.data<float>());
+    e->prim.execute(cpu_stream(), {{DNNL_ARG_SRC, src},
+                                   {DNNL_ARG_WEIGHTS, wei},
+                                   {DNNL_ARG_DST, dst},
+                                   {DNNL_ARG_SCRATCHPAD, scratchpad(e->scratch)}});
+    cpu_stream().wait();
+    return y;
+  });
+}
+
+Tensor backward_input(const Tensor& gy, const Tensor& w, const Shape& input_shape, const Conv2dGeometry& g) {
+  if (gy.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().backward_input(gy, w, input_shape, g);
+  check_f32("conv2d backward_input", gy, w);
+  const Geo geo = make_geo("conv2d backward_input", input_shape, w.shape(), g);
+  HF_CHECK(gy.dim() == 4 && dims_match(gy.shape(), geo.dst()), "conv2d backward_input: grad_output ",
+           gy.describe(), " does not match the output of input ", Tensor::empty(input_shape).describe());
+  return guarded("conv2d backward_input", geo, [&] {
+    auto e = entry(kBwdData, geo);
+    Tensor gk, wk;
+    memory ddst = nhwc_memory(gy, gk);
+    Hold wh = no_hold();
+    memory wei = as_desc(weight_user_memory(w, geo, wk), e->wei_desc, wh);
+    Tensor gx = empty_nhwc(input_shape);
+    memory dsrc(memory::desc(geo.src(), dt::f32, tag::nhwc), cpu_engine(), gx.data<float>());
+    e->prim.execute(cpu_stream(), {{DNNL_ARG_DIFF_DST, ddst},
+                                   {DNNL_ARG_WEIGHTS, wei},
+                                   {DNNL_ARG_DIFF_SRC, dsrc},
+                                   {DNNL_ARG_SCRATCHPAD, scratchpad(e->scratch)}});
+    cpu_stream().wait();
+    return gx;
+  });
+}
+
+Tensor backward_weight(const Tensor& x, const Tensor& gy, const Shape& weight_shape, const Conv2dGeometry& g) {
+  if (x.dtype() == DType::f64 && gy.dtype() == DType::f64) return reference().backward_weight(x, gy, weight_shape, g);
+  check_f32("conv2d backward_weight", x, gy);
+  const Geo geo = make_geo("conv2d backward_weight", x.shape(), weight_shape, g);
+  HF_CHECK(gy.dim() == 4 && dims_match(gy.shape(), geo.dst()), "conv2d backward_weight: grad_output ",
+           gy.describe(), " does not match the output of input ", x.describe());
+  return guarded("conv2d backward_weight", geo, [&] {
+    auto e = entry(kBwdWeights, geo);
+    Tensor xk, gk;
+    memory src = nhwc_memory(x, xk);
+    memory ddst = nhwc_memory(gy, gk);
+    Tensor gw = Tensor::empty(weight_shape, DType::f32);
+    Tensor unused;
+    memory user = weight_user_memory(gw, geo, unused);
+    const bool direct = user.get_desc() == e->wei_desc;
+    Hold wh = no_hold();
+    memory dwei = user;
+    if (!direct) {
+      wh.reset(static_cast<char*>(std::aligned_alloc(64, (e->wei_desc.get_size() + 63) / 64 * 64)));
+      HF_CHECK(wh != nullptr, "conv2d backward_weight (onednn): out of memory");
+      dwei = memory(e->wei_desc, cpu_engine(), wh.get());
+    }
+    e->prim.execute(cpu_stream(), {{DNNL_ARG_SRC, src},
+                                   {DNNL_ARG_DIFF_DST, ddst},
+                                   {DNNL_ARG_DIFF_WEIGHTS, dwei},
+                                   {DNNL_ARG_SCRATCHPAD, scratchpad(e->scratch)}});
+    if (!direct) dnnl::reorder(dwei, user).execute(cpu_stream(), dwei, user);
+    cpu_stream().wait();
+    return gw;
+  });
+}
+
+}  // namespace
+
+const ConvKernels& conv_onednn_kernels() {
+  static const ConvKernels k{forward, backward_input, backward_weight};
+  return k;
+}
+
+}  // namespace hf
