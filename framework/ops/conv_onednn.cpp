@@ -4,14 +4,18 @@
 // activation comes back channels-last, so a network stays channels-last from layer to layer. Weights are given to
 // the primitive as format_tag::any and reordered into its blocked layout per call (they are small). Primitive
 // descriptors and primitives are cached by shape and geometry, since creating them costs milliseconds.
+#include <Eigen/Core>
 #include <oneapi/dnnl/dnnl.hpp>
 
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <vector>
 
+#include "framework/core/threads.h"
 #include "framework/ops/conv_kernels.h"
 
 namespace hf {
@@ -162,18 +166,68 @@ memory weight_user_memory(const Tensor& w, const Geo& geo, Tensor& keep) {
   return memory(memory::desc(geo.wei(), dt::f32, st), cpu_engine(), src->data<float>());
 }
 
-// `user` converted to `want` (a reorder into a scratch buffer held by `hold`), or `user` itself when equal.
-memory as_desc(memory user, const memory::desc& want, std::unique_ptr<char[], void (*)(void*)>& hold) {
-  if (user.get_desc() == want) return user;
-  hold.reset(static_cast<char*>(std::aligned_alloc(64, (want.get_size() + 63) / 64 * 64)));
-  HF_CHECK(hold != nullptr, "conv (onednn): out of memory for a weight reorder");
-  memory m(want, cpu_engine(), hold.get());
-  dnnl::reorder(user, m).execute(cpu_stream(), user, m);
-  return m;
-}
-
 using Hold = std::unique_ptr<char[], void (*)(void*)>;
 Hold no_hold() { return Hold(nullptr, std::free); }
+Hold alloc_hold(size_t bytes) {
+  Hold h(static_cast<char*>(std::aligned_alloc(64, std::max<size_t>(64, (bytes + 63) / 64 * 64))), std::free);
+  HF_CHECK(h != nullptr, "conv (onednn): out of memory for a ", bytes, "-byte buffer");
+  return h;
+}
+
+// Weights reordered into a primitive's layout, kept for the next call on the same unchanged weight (forward and
+// input gradient of one step, or repeated forwards): keyed by storage (held weakly), offset, strides and
+// version, so an in-place update or a freed storage misses.
+struct ReorderedWeight {
+  std::weak_ptr<Storage> storage;
+  int64_t offset;
+  Shape strides;
+  uint64_t version;
+  memory::desc desc;
+  std::shared_ptr<char> buf;
+};
+std::mutex weight_mutex;
+std::vector<ReorderedWeight>& weight_cache() {
+  static std::vector<ReorderedWeight> v;
+  return v;
+}
+constexpr size_t kWeightCacheSize = 16;
+
+// The weight `w` in layout `want`, from the cache or reordered now; `hold` keeps the buffer alive.
+memory weight_as(const Tensor& w, const Geo& geo, const memory::desc& want, std::shared_ptr<char>& hold) {
+  Tensor keep;
+  memory user = weight_user_memory(w, geo, keep);
+  if (user.get_desc() == want) {
+    if (keep.defined()) {  // a dense copy of a broadcast weight: keep it with the call
+      auto impl = keep.impl_shared();
+      hold = std::shared_ptr<char>(static_cast<char*>(keep.raw_data()), [impl](char*) {});
+    }
+    return user;
+  }
+  const bool cacheable = !keep.defined();
+  if (cacheable) {
+    std::lock_guard<std::mutex> lock(weight_mutex);
+    for (const ReorderedWeight& r : weight_cache()) {
+      if (r.version == w.version() && r.offset == w.offset() && r.strides == w.strides() && r.desc == want &&
+          r.storage.lock() == w.storage()) {
+        hold = r.buf;
+        return memory(want, cpu_engine(), hold.get());
+      }
+    }
+  }
+  Hold h = alloc_hold(want.get_size());
+  hold = std::shared_ptr<char>(h.release(), std::free);
+  memory m(want, cpu_engine(), hold.get());
+  dnnl::reorder(user, m).execute(cpu_stream(), user, m);
+  cpu_stream().wait();
+  if (cacheable) {
+    std::lock_guard<std::mutex> lock(weight_mutex);
+    auto& c = weight_cache();
+    std::erase_if(c, [](const ReorderedWeight& r) { return r.storage.expired(); });
+    if (c.size() >= kWeightCacheSize) c.erase(c.begin());
+    c.push_back({w.storage(), w.offset(), w.strides(), w.version(), want, hold});
+  }
+  return m;
+}
 
 // Cached primitives, one entry per (kind, shape, geometry).
 struct Entry {
@@ -238,6 +292,153 @@ std::shared_ptr<const Entry> entry(Kind kind, const Geo& geo) {
   return cache().emplace(key, std::move(e)).first->second;
 }
 
+// --- few input channels (the RGB stem): im2col tiles + Eigen GEMM on channels-last data --------------------
+// oneDNN vectorises over channels, so with Cin <= 4 its kernels run at a fraction of peak (the input gradient
+// worst). Here the K = kh·kw·Cin columns of a tile of output pixels are gathered from the NHWC input and one
+// GEMM against the [K, Cout] weight matrix gives the tile's NHWC output rows directly.
+constexpr int64_t kSmallCin = 4;
+constexpr int64_t kTile = 256;  // output pixels per tile
+
+bool small_cin(const Geo& geo) { return geo.g.groups == 1 && geo.ci <= kSmallCin; }
+
+using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// A float buffer per thread for tile columns, grown on demand.
+float* tile_buffer(size_t n) {
+  thread_local std::vector<float> b;
+  if (b.size() < n) b.resize(n);
+  return b.data();
+}
+
+// Columns [rows, K] (K ordered ky, kx, c) of output pixels r0..r0+rows of NHWC input x.
+void im2col_tile(const float* x, const Geo& geo, int64_t r0, int64_t rows, float* cols) {
+  const int64_t K = geo.kh * geo.kw * geo.ci, hw = geo.ho * geo.wo;
+  for (int64_t r = 0; r < rows; ++r) {
+    const int64_t p = r0 + r, n = p / hw, oy = (p % hw) / geo.wo, ox = p % geo.wo;
+    float* c = cols + r * K;
+    for (int64_t ky = 0; ky < geo.kh; ++ky) {
+      const int64_t iy = oy * geo.g.stride_h - geo.g.pad_h + ky * geo.g.dilation_h;
+      for (int64_t kx = 0; kx < geo.kw; ++kx, c += geo.ci) {
+        const int64_t ix = ox * geo.g.stride_w - geo.g.pad_w + kx * geo.g.dilation_w;
+        if (iy < 0 || iy >= geo.h || ix < 0 || ix >= geo.w) {
+          std::fill(c, c + geo.ci, 0.0f);
+        } else {
+          const float* src = x + ((n * geo.h + iy) * geo.w + ix) * geo.ci;
+          for (int64_t i = 0; i < geo.ci; ++i) c[i] = src[i];
+        }
+      }
+    }
+  }
+}
+
+// The weight as the [K, Cout] GEMM operand (row k = (ky, kx, c)).
+RowMat weight_matrix(const Tensor& w, const Geo& geo) {
+  const std::vector<float> v = w.to_vector<float>();  // [Cout, Cin, kh, kw] row-major
+  RowMat m(geo.kh * geo.kw * geo.ci, geo.co);
+  for (int64_t o = 0; o < geo.co; ++o)
+    for (int64_t c = 0; c < geo.ci; ++c)
+      for (int64_t ky = 0; ky < geo.kh; ++ky)
+        for (int64_t kx = 0; kx < geo.kw; ++kx)
+          m((ky * geo.kw + kx) * geo.ci + c, o) = v[((o * geo.ci + c) * geo.kh + ky) * geo.kw + kx];
+  return m;
+}
+
+// A dense channels-last view of activation t: t itself or a copy held in keep.
+const float* nhwc_ptr(const Tensor& t, Tensor& keep) {
+  if (same_layout(t, nhwc_strides(t.shape()))) return t.data<float>();
+  keep = empty_nhwc(t.shape());
+  keep.copy_(t);
+  return keep.data<float>();
+}
+
+int64_t tile_count(const Geo& geo) { return (geo.n * geo.ho * geo.wo + kTile - 1) / kTile; }
+
+Tensor small_forward(const Tensor& x, const Tensor& w, const Geo& geo) {
+  Tensor xk;
+  const float* xp = nhwc_ptr(x, xk);
+  const RowMat wm = weight_matrix(w, geo);
+  const int64_t K = wm.rows(), R = geo.n * geo.ho * geo.wo;
+  Tensor y = empty_nhwc({geo.n, geo.co, geo.ho, geo.wo});
+  float* yp = y.data<float>();
+  parallel_for(tile_count(geo), [&](int64_t t) {
+    const int64_t r0 = t * kTile, rows = std::min(kTile, R - r0);
+    float* cols = tile_buffer(static_cast<size_t>(kTile * K));
+    im2col_tile(xp, geo, r0, rows, cols);
+    Eigen::Map<RowMat> out(yp + r0 * geo.co, rows, geo.co);
+    out.noalias() = Eigen::Map<const RowMat>(cols, rows, K) * wm;
+  });
+  return y;
+}
+
+Tensor small_backward_input(const Tensor& gy, const Tensor& w, const Geo& geo) {
+  Tensor gk;
+  const float* gp = nhwc_ptr(gy, gk);
+  const RowMat wt = weight_matrix(w, geo).transpose();  // [Cout, K]
+  const int64_t K = wt.cols(), R = geo.n * geo.ho * geo.wo;
+  // Column gradients of every output pixel, then each input pixel gathers its (at most kh·kw) contributions:
+  // no scatter races, and a fixed summation order.
+  std::unique_ptr<float[]> cgbuf(new float[static_cast<size_t>(R * K)]);
+  float* cg = cgbuf.get();
+  parallel_for(tile_count(geo), [&](int64_t t) {
+    const int64_t r0 = t * kTile, rows = std::min(kTile, R - r0);
+    Eigen::Map<RowMat> out(cg + r0 * K, rows, K);
+    out.noalias() = Eigen::Map<const RowMat>(gp + r0 * geo.co, rows, geo.co) * wt;
+  });
+  Tensor gx = empty_nhwc({geo.n, geo.ci, geo.h, geo.w});
+  float* xp = gx.data<float>();
+  const Conv2dGeometry& g = geo.g;
+  parallel_for(geo.n * geo.h, [&](int64_t row) {
+    const int64_t n = row / geo.h, iy = row % geo.h;
+    for (int64_t ix = 0; ix < geo.w; ++ix) {
+      float acc[kSmallCin] = {0, 0, 0, 0};
+      for (int64_t ky = 0; ky < geo.kh; ++ky) {
+        const int64_t ty = iy + g.pad_h - ky * g.dilation_h;
+        if (ty < 0 || ty % g.stride_h != 0 || ty / g.stride_h >= geo.ho) continue;
+        const int64_t oy = ty / g.stride_h;
+        for (int64_t kx = 0; kx < geo.kw; ++kx) {
+          const int64_t tx = ix + g.pad_w - kx * g.dilation_w;
+          if (tx < 0 || tx % g.stride_w != 0 || tx / g.stride_w >= geo.wo) continue;
+          const float* c = cg + ((n * geo.ho + oy) * geo.wo + tx / g.stride_w) * K + (ky * geo.kw + kx) * geo.ci;
+          for (int64_t i = 0; i < geo.ci; ++i) acc[i] += c[i];
+        }
+      }
+      float* dst = xp + ((n * geo.h + iy) * geo.w + ix) * geo.ci;
+      for (int64_t i = 0; i < geo.ci; ++i) dst[i] = acc[i];
+    }
+  });
+  return gx;
+}
+
+Tensor small_backward_weight(const Tensor& x, const Tensor& gy, const Geo& geo) {
+  Tensor xk, gk;
+  const float* xp = nhwc_ptr(x, xk);
+  const float* gp = nhwc_ptr(gy, gk);
+  const int64_t K = geo.kh * geo.kw * geo.ci, R = geo.n * geo.ho * geo.wo, tiles = tile_count(geo);
+  // Fixed blocks of tiles (not one per thread), summed in block order: the result does not depend on threads.
+  const int64_t blocks = std::min<int64_t>(64, tiles), per = (tiles + blocks - 1) / blocks;
+  std::vector<RowMat> part(static_cast<size_t>(blocks));
+  parallel_for(blocks, [&](int64_t b) {
+    RowMat& p = part[static_cast<size_t>(b)];
+    p = RowMat::Zero(K, geo.co);
+    float* cols = tile_buffer(static_cast<size_t>(kTile * K));
+    for (int64_t t = b * per; t < std::min(tiles, (b + 1) * per); ++t) {
+      const int64_t r0 = t * kTile, rows = std::min(kTile, R - r0);
+      im2col_tile(xp, geo, r0, rows, cols);
+      p.noalias() += Eigen::Map<const RowMat>(cols, rows, K).transpose() *
+                     Eigen::Map<const RowMat>(gp + r0 * geo.co, rows, geo.co);
+    }
+  });
+  for (int64_t b = 1; b < blocks; ++b) part[0] += part[static_cast<size_t>(b)];
+  Tensor gw = Tensor::empty({geo.co, geo.ci, geo.kh, geo.kw}, DType::f32);
+  float* wp = gw.data<float>();
+  for (int64_t o = 0; o < geo.co; ++o)
+    for (int64_t c = 0; c < geo.ci; ++c)
+      for (int64_t ky = 0; ky < geo.kh; ++ky)
+        for (int64_t kx = 0; kx < geo.kw; ++kx)
+          wp[((o * geo.ci + c) * geo.kh + ky) * geo.kw + kx] = part[0]((ky * geo.kw + kx) * geo.ci + c, o);
+  return gw;
+}
+
 // Runs `body`, turning oneDNN's exceptions into hf::Error naming the op and shapes.
 template <typename F>
 auto guarded(const char* op, const Geo& geo, F&& body) {
@@ -263,12 +464,13 @@ Tensor forward(const Tensor& x, const Tensor& w, const Conv2dGeometry& g) {
   if (x.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().forward(x, w, g);
   check_f32("conv2d", x, w);
   const Geo geo = make_geo("conv2d", x.shape(), w.shape(), g);
+  if (small_cin(geo)) return small_forward(x, w, geo);
   return guarded("conv2d", geo, [&] {
     auto e = entry(kFwd, geo);
-    Tensor xk, wk;
+    Tensor xk;
     memory src = nhwc_memory(x, xk);
-    Hold wh = no_hold();
-    memory wei = as_desc(weight_user_memory(w, geo, wk), e->wei_desc, wh);
+    std::shared_ptr<char> wh;
+    memory wei = weight_as(w, geo, e->wei_desc, wh);
     Tensor y = empty_nhwc({geo.n, geo.co, geo.ho, geo.wo});
     memory dst(memory::desc(geo.dst(), dt::f32, tag::nhwc), cpu_engine(), y.data<float>());
     e->prim.execute(cpu_stream(), {{DNNL_ARG_SRC, src},
@@ -286,12 +488,13 @@ Tensor backward_input(const Tensor& gy, const Tensor& w, const Shape& input_shap
   const Geo geo = make_geo("conv2d backward_input", input_shape, w.shape(), g);
   HF_CHECK(gy.dim() == 4 && dims_match(gy.shape(), geo.dst()), "conv2d backward_input: grad_output ",
            gy.describe(), " does not match the output of input ", Tensor::empty(input_shape).describe());
+  if (small_cin(geo)) return small_backward_input(gy, w, geo);
   return guarded("conv2d backward_input", geo, [&] {
     auto e = entry(kBwdData, geo);
-    Tensor gk, wk;
+    Tensor gk;
     memory ddst = nhwc_memory(gy, gk);
-    Hold wh = no_hold();
-    memory wei = as_desc(weight_user_memory(w, geo, wk), e->wei_desc, wh);
+    std::shared_ptr<char> wh;
+    memory wei = weight_as(w, geo, e->wei_desc, wh);
     Tensor gx = empty_nhwc(input_shape);
     memory dsrc(memory::desc(geo.src(), dt::f32, tag::nhwc), cpu_engine(), gx.data<float>());
     e->prim.execute(cpu_stream(), {{DNNL_ARG_DIFF_DST, ddst},
@@ -309,6 +512,7 @@ Tensor backward_weight(const Tensor& x, const Tensor& gy, const Shape& weight_sh
   const Geo geo = make_geo("conv2d backward_weight", x.shape(), weight_shape, g);
   HF_CHECK(gy.dim() == 4 && dims_match(gy.shape(), geo.dst()), "conv2d backward_weight: grad_output ",
            gy.describe(), " does not match the output of input ", x.describe());
+  if (small_cin(geo)) return small_backward_weight(x, gy, geo);
   return guarded("conv2d backward_weight", geo, [&] {
     auto e = entry(kBwdWeights, geo);
     Tensor xk, gk;
@@ -321,8 +525,7 @@ Tensor backward_weight(const Tensor& x, const Tensor& gy, const Shape& weight_sh
     Hold wh = no_hold();
     memory dwei = user;
     if (!direct) {
-      wh.reset(static_cast<char*>(std::aligned_alloc(64, (e->wei_desc.get_size() + 63) / 64 * 64)));
-      HF_CHECK(wh != nullptr, "conv2d backward_weight (onednn): out of memory");
+      wh = alloc_hold(e->wei_desc.get_size());
       dwei = memory(e->wei_desc, cpu_engine(), wh.get());
     }
     e->prim.execute(cpu_stream(), {{DNNL_ARG_SRC, src},

@@ -39,6 +39,9 @@ const std::vector<Case>& cases() {
       {"1x1 odd sizes", 3, 17, 5, 3, 19, 1, 1, geo(1, 1, 0, 0)},
       {"stride leaves a remainder", 2, 16, 8, 9, 16, 3, 3, geo(2, 3, 0, 0)},
       {"wide channels", 1, 32, 6, 6, 48, 3, 3, geo(1, 1, 1, 1)},
+      {"1 channel, dilation 2, stride 2", 2, 1, 9, 8, 5, 3, 3, geo(2, 2, 2, 1, 2, 2)},
+      {"4 channels 4x4 s2 p1", 2, 4, 8, 10, 7, 4, 4, geo(2, 2, 1, 1)},
+      {"5 channels (oneDNN path) 3x3", 2, 5, 6, 7, 3, 3, 3, geo(1, 1, 1, 1)},
   };
   return c;
 }
@@ -155,7 +158,7 @@ TEST(ConvOnednn, OutputsAreChannelsLast) {
 
 TEST(ConvOnednn, BroadcastWeightAndRepeatedCalls) {
   // A stride-0 (expanded) weight goes through a dense copy; a second call reuses the cached primitive.
-  Case c{"expanded weight", 1, 2, 5, 5, 3, 3, 3, geo(1, 1, 1, 1)};
+  Case c{"expanded weight", 1, 8, 5, 5, 3, 3, 3, geo(1, 1, 1, 1)};
   const Naive nv(c);
   const Tensor x64 = test::uniform64(nv.xs(), 5, -1, 1, false);
   Tensor one = Tensor::full({1}, 0.5, DType::f32);
@@ -166,6 +169,22 @@ TEST(ConvOnednn, BroadcastWeightAndRepeatedCalls) {
   for (int rep = 0; rep < 2; ++rep)
     expect_close("expanded weight", conv_onednn_kernels().forward(make(x64, Layout::nhwc), w, c.g), nv.ys(), y,
                  1e-5);
+}
+
+TEST(ConvOnednn, RepeatedCallsSeeWeightUpdates) {
+  // The reordered-weight cache must miss after an in-place update of the weight.
+  Case c{"cached weight", 1, 16, 5, 5, 16, 3, 3, geo(1, 1, 1, 1)};
+  const Naive nv(c);
+  const Tensor x = make(test::uniform64(nv.xs(), 7, -1, 1, false), Layout::nhwc);
+  Tensor w = make(test::uniform64(nv.ws(), 8, -1, 1, false), Layout::nchw);
+  const std::vector<double> y1 = conv_onednn_kernels().forward(x, w, c.g).to_double_vector();
+  w.mul_(2.0);
+  const std::vector<double> y2 = conv_onednn_kernels().forward(x, w, c.g).to_double_vector();
+  for (size_t i = 0; i < y1.size(); ++i) EXPECT_NEAR(y2[i], 2 * y1[i], 1e-4 * (1 + std::abs(y1[i])));
+  Tensor fresh = make(test::uniform64(nv.ws(), 9, -1, 1, false), Layout::nchw);
+  const std::vector<double> gx1 = conv_onednn_kernels().backward_input(x, fresh, nv.xs(), c.g).to_double_vector();
+  const std::vector<double> gx2 = conv_onednn_kernels().backward_input(x, fresh.detach(), nv.xs(), c.g).to_double_vector();
+  EXPECT_EQ(gx1, gx2);
 }
 
 TEST(ConvOnednn, Float64UsesTheReference) {
