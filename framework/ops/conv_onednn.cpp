@@ -15,6 +15,8 @@
 #include <mutex>
 #include <vector>
 
+#include <sys/mman.h>
+
 #include "framework/core/threads.h"
 #include "framework/ops/conv_kernels.h"
 
@@ -40,23 +42,38 @@ dnnl::stream& cpu_stream() {
   return s;
 }
 
+// A buffer of at least `bytes`, 64-byte aligned; 4 MiB and more on transparent huge pages, since first-touch
+// page faults of 4 KiB pages cost more than the convolution itself on this kind of VM (see core/storage.cpp).
+void* alloc_buffer(size_t bytes) {
+  const size_t align = bytes >= (size_t{4} << 20) ? (size_t{2} << 20) : 64;
+  const size_t padded = std::max(align, (bytes + align - 1) / align * align);
+  void* p = std::aligned_alloc(align, padded);
+  HF_CHECK(p != nullptr, "conv (onednn): out of memory for a ", bytes, "-byte buffer");
+  if (align > 64) madvise(p, padded, MADV_HUGEPAGE);
+  return p;
+}
+
+// A per-thread buffer that only grows: oneDNN scratchpads and the blocked weight gradient, reused from call to
+// call so their pages are touched once.
+struct GrowingBuffer {
+  void* p = nullptr;
+  size_t n = 0;
+  ~GrowingBuffer() { std::free(p); }
+  void* get(size_t need) {
+    if (need > n) {
+      std::free(p);
+      p = alloc_buffer(need);
+      n = need;
+    }
+    return p;
+  }
+};
+
 // Scratchpads are user-managed (one growing buffer per thread), so one cached primitive may run on several
 // threads at once.
 dnnl::memory scratchpad(const memory::desc& md) {
-  struct Buf {
-    void* p = nullptr;
-    size_t n = 0;
-    ~Buf() { std::free(p); }
-  };
-  thread_local Buf buf;
-  const size_t need = md.get_size();
-  if (need > buf.n) {
-    std::free(buf.p);
-    buf.n = (need + 4095) / 4096 * 4096;
-    buf.p = std::aligned_alloc(64, buf.n);
-    HF_CHECK(buf.p != nullptr, "conv (onednn): out of memory for a ", need, "-byte scratchpad");
-  }
-  return memory(md, cpu_engine(), buf.p);
+  thread_local GrowingBuffer buf;
+  return memory(md, cpu_engine(), buf.get(md.get_size()));
 }
 
 dnnl::primitive_attr user_scratchpad() {
@@ -166,13 +183,6 @@ memory weight_user_memory(const Tensor& w, const Geo& geo, Tensor& keep) {
   return memory(memory::desc(geo.wei(), dt::f32, st), cpu_engine(), src->data<float>());
 }
 
-using Hold = std::unique_ptr<char[], void (*)(void*)>;
-Hold no_hold() { return Hold(nullptr, std::free); }
-Hold alloc_hold(size_t bytes) {
-  Hold h(static_cast<char*>(std::aligned_alloc(64, std::max<size_t>(64, (bytes + 63) / 64 * 64))), std::free);
-  HF_CHECK(h != nullptr, "conv (onednn): out of memory for a ", bytes, "-byte buffer");
-  return h;
-}
 
 // Weights reordered into a primitive's layout, kept for the next call on the same unchanged weight (forward and
 // input gradient of one step, or repeated forwards): keyed by storage (held weakly), offset, strides and
@@ -214,8 +224,7 @@ memory weight_as(const Tensor& w, const Geo& geo, const memory::desc& want, std:
       }
     }
   }
-  Hold h = alloc_hold(want.get_size());
-  hold = std::shared_ptr<char>(h.release(), std::free);
+  hold = std::shared_ptr<char>(static_cast<char*>(alloc_buffer(want.get_size())), std::free);
   memory m(want, cpu_engine(), hold.get());
   dnnl::reorder(user, m).execute(cpu_stream(), user, m);
   cpu_stream().wait();
@@ -377,8 +386,8 @@ Tensor small_backward_input(const Tensor& gy, const Tensor& w, const Geo& geo) {
   const int64_t K = wt.cols(), R = geo.n * geo.ho * geo.wo;
   // Column gradients of every output pixel, then each input pixel gathers its (at most kh·kw) contributions:
   // no scatter races, and a fixed summation order.
-  std::unique_ptr<float[]> cgbuf(new float[static_cast<size_t>(R * K)]);
-  float* cg = cgbuf.get();
+  Tensor cgbuf = Tensor::empty({R * K}, DType::f32);  // a Storage: large ones come on huge pages
+  float* cg = cgbuf.data<float>();
   parallel_for(tile_count(geo), [&](int64_t t) {
     const int64_t r0 = t * kTile, rows = std::min(kTile, R - r0);
     Eigen::Map<RowMat> out(cg + r0 * K, rows, K);
@@ -522,12 +531,8 @@ Tensor backward_weight(const Tensor& x, const Tensor& gy, const Shape& weight_sh
     Tensor unused;
     memory user = weight_user_memory(gw, geo, unused);
     const bool direct = user.get_desc() == e->wei_desc;
-    Hold wh = no_hold();
-    memory dwei = user;
-    if (!direct) {
-      wh = alloc_hold(e->wei_desc.get_size());
-      dwei = memory(e->wei_desc, cpu_engine(), wh.get());
-    }
+    thread_local GrowingBuffer blocked;
+    memory dwei = direct ? user : memory(e->wei_desc, cpu_engine(), blocked.get(e->wei_desc.get_size()));
     e->prim.execute(cpu_stream(), {{DNNL_ARG_SRC, src},
                                    {DNNL_ARG_DIFF_DST, ddst},
                                    {DNNL_ARG_DIFF_WEIGHTS, dwei},
