@@ -87,7 +87,8 @@ struct Geo {
   int64_t n, ci, h, w, co, kh, kw, ho, wo;
   Conv2dGeometry g;
   std::vector<int64_t> key(int kind) const {
-    return {kind, n, ci, h, w, co, kh, kw, g.stride_h, g.stride_w, g.pad_h, g.pad_w, g.dilation_h, g.dilation_w, g.groups};
+    return {kind,       n,          ci,       h,        w,         co,           kh,          kw,
+            g.stride_h, g.stride_w, g.pad_h,  g.pad_w,  g.dilation_h, g.dilation_w, g.groups};
   }
   memory::dims src() const { return {n, ci, h, w}; }
   memory::dims dst() const { return {n, co, ho, wo}; }
@@ -159,6 +160,7 @@ memory nhwc_memory(const Tensor& t, Tensor& keep) {
     if (t.shape()[i] == 1) st[i] = 1;
   memory src(memory::desc(d, dt::f32, st), cpu_engine(), t.data<float>());
   dnnl::reorder(src, dst).execute(cpu_stream(), src, dst);
+  cpu_stream().wait();
   return dst;
 }
 
@@ -352,12 +354,9 @@ RowMat weight_matrix(const Tensor& w, const Geo& geo) {
   return m;
 }
 
-// A dense channels-last view of activation t: t itself or a copy held in keep.
+// A dense channels-last view of activation t: t itself or a (oneDNN-reordered) copy held in keep.
 const float* nhwc_ptr(const Tensor& t, Tensor& keep) {
-  if (same_layout(t, nhwc_strides(t.shape()))) return t.data<float>();
-  keep = empty_nhwc(t.shape());
-  keep.copy_(t);
-  return keep.data<float>();
+  return static_cast<const float*>(nhwc_memory(t, keep).get_data_handle());
 }
 
 int64_t tile_count(const Geo& geo) { return (geo.n * geo.ho * geo.wo + kTile - 1) / kTile; }
@@ -473,7 +472,7 @@ Tensor forward(const Tensor& x, const Tensor& w, const Conv2dGeometry& g) {
   if (x.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().forward(x, w, g);
   check_f32("conv2d", x, w);
   const Geo geo = make_geo("conv2d", x.shape(), w.shape(), g);
-  if (small_cin(geo)) return small_forward(x, w, geo);
+  if (small_cin(geo)) return guarded("conv2d", geo, [&] { return small_forward(x, w, geo); });
   return guarded("conv2d", geo, [&] {
     auto e = entry(kFwd, geo);
     Tensor xk;
@@ -497,7 +496,8 @@ Tensor backward_input(const Tensor& gy, const Tensor& w, const Shape& input_shap
   const Geo geo = make_geo("conv2d backward_input", input_shape, w.shape(), g);
   HF_CHECK(gy.dim() == 4 && dims_match(gy.shape(), geo.dst()), "conv2d backward_input: grad_output ",
            gy.describe(), " does not match the output of input ", Tensor::empty(input_shape).describe());
-  if (small_cin(geo)) return small_backward_input(gy, w, geo);
+  if (small_cin(geo))
+    return guarded("conv2d backward_input", geo, [&] { return small_backward_input(gy, w, geo); });
   return guarded("conv2d backward_input", geo, [&] {
     auto e = entry(kBwdData, geo);
     Tensor gk;
@@ -521,7 +521,8 @@ Tensor backward_weight(const Tensor& x, const Tensor& gy, const Shape& weight_sh
   const Geo geo = make_geo("conv2d backward_weight", x.shape(), weight_shape, g);
   HF_CHECK(gy.dim() == 4 && dims_match(gy.shape(), geo.dst()), "conv2d backward_weight: grad_output ",
            gy.describe(), " does not match the output of input ", x.describe());
-  if (small_cin(geo)) return small_backward_weight(x, gy, geo);
+  if (small_cin(geo))
+    return guarded("conv2d backward_weight", geo, [&] { return small_backward_weight(x, gy, geo); });
   return guarded("conv2d backward_weight", geo, [&] {
     auto e = entry(kBwdWeights, geo);
     Tensor xk, gk;

@@ -183,7 +183,8 @@ TEST(ConvOnednn, RepeatedCallsSeeWeightUpdates) {
   for (size_t i = 0; i < y1.size(); ++i) EXPECT_NEAR(y2[i], 2 * y1[i], 1e-4 * (1 + std::abs(y1[i])));
   Tensor fresh = make(test::uniform64(nv.ws(), 9, -1, 1, false), Layout::nchw);
   const std::vector<double> gx1 = conv_onednn_kernels().backward_input(x, fresh, nv.xs(), c.g).to_double_vector();
-  const std::vector<double> gx2 = conv_onednn_kernels().backward_input(x, fresh.detach(), nv.xs(), c.g).to_double_vector();
+  const std::vector<double> gx2 =
+      conv_onednn_kernels().backward_input(x, fresh.detach(), nv.xs(), c.g).to_double_vector();
   EXPECT_EQ(gx1, gx2);
 }
 
