@@ -2,8 +2,9 @@
 // layout its fastest CPU implementations (brgconv / jit avx512) read and write without reorders: a channels-last
 // tensor is passed as is, any other layout is reordered into a channels-last copy once, and every output
 // activation comes back channels-last, so a network stays channels-last from layer to layer. Weights are given to
-// the primitive as format_tag::any and reordered into its blocked layout per call (they are small). Primitive
-// descriptors and primitives are cached by shape and geometry, since creating them costs milliseconds.
+// the primitive as format_tag::any and reordered into its blocked layout, the copy kept while the weight is
+// unchanged. Primitive descriptors and primitives are cached by shape and geometry (creating them costs
+// milliseconds). Inputs with at most 4 channels (the RGB stem) take an im2col + GEMM path instead.
 #include <Eigen/Core>
 #include <oneapi/dnnl/dnnl.hpp>
 
@@ -196,13 +197,15 @@ struct ReorderedWeight {
   uint64_t version;
   memory::desc desc;
   std::shared_ptr<char> buf;
+  size_t bytes;
 };
 std::mutex weight_mutex;
 std::vector<ReorderedWeight>& weight_cache() {
   static std::vector<ReorderedWeight> v;
   return v;
 }
-constexpr size_t kWeightCacheSize = 16;
+constexpr size_t kWeightCacheEntries = 64;
+constexpr size_t kWeightCacheBytes = size_t{256} << 20;
 
 // The weight `w` in layout `want`, from the cache or reordered now; `hold` keeps the buffer alive.
 memory weight_as(const Tensor& w, const Geo& geo, const memory::desc& want, std::shared_ptr<char>& hold) {
@@ -233,9 +236,18 @@ memory weight_as(const Tensor& w, const Geo& geo, const memory::desc& want, std:
   if (cacheable) {
     std::lock_guard<std::mutex> lock(weight_mutex);
     auto& c = weight_cache();
-    std::erase_if(c, [](const ReorderedWeight& r) { return r.storage.expired(); });
-    if (c.size() >= kWeightCacheSize) c.erase(c.begin());
-    c.push_back({w.storage(), w.offset(), w.strides(), w.version(), want, hold});
+    // Drop copies of freed weights and older versions of this one, then the oldest beyond the budget.
+    std::erase_if(c, [&](const ReorderedWeight& r) {
+      auto st = r.storage.lock();
+      return !st || (st == w.storage() && r.offset == w.offset() && r.strides == w.strides() && r.desc == want);
+    });
+    c.push_back({w.storage(), w.offset(), w.strides(), w.version(), want, hold, want.get_size()});
+    size_t total = 0;
+    for (const ReorderedWeight& r : c) total += r.bytes;
+    while (c.size() > 1 && (c.size() > kWeightCacheEntries || total > kWeightCacheBytes)) {
+      total -= c.front().bytes;
+      c.erase(c.begin());
+    }
   }
   return m;
 }
