@@ -28,6 +28,7 @@ packages=(
   libcli11-dev         # the headforge CLI
   libopenimageio-dev   # framework/io/image: PNG, EXR, JPEG, TIFF reading/writing and filtered resizing
   libopenmesh-dev      # framework/io/mesh: OBJ/PLY reading with per-halfedge UVs
+  libdnnl-dev          # oneDNN: the fast convolution kernels (ops/conv_onednn.cpp)
 )
 
 missing=()

@@ -25,9 +25,12 @@ ConvBackend backend_from_env() {
 
 std::atomic<int> g_backend{-1};  // -1: HEADFORGE_CONV not read yet
 
-// The kernels for `dtype` under conv_backend(): the one place the ops choose an implementation. This build
-// has the reference kernels only.
-const ConvKernels& active_kernels(DType dtype) { return conv_reference_kernels(); }
+// The kernels for `dtype` under conv_backend(): the one place the ops choose an implementation. oneDNN runs
+// float32 only; float64 (gradient checks) always takes the reference.
+const ConvKernels& active_kernels(DType dtype) {
+  if (dtype == DType::f32 && conv_backend() == ConvBackend::onednn) return conv_onednn_kernels();
+  return conv_reference_kernels();
+}
 
 }  // namespace
 
