@@ -5,3 +5,6 @@ target_include_directories(hf_framework PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hf_framework PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen Threads::Threads)
 # Eigen's GEMM must not spawn its own threads inside our OpenMP regions; we parallelise around it.
 target_compile_definitions(hf_framework PUBLIC EIGEN_DONT_PARALLELIZE)
+# io/config: layered YAML configs with schemas.
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(hf_framework PUBLIC yaml-cpp)

@@ -26,6 +26,8 @@ packages=(
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev     # bench/ (headforge-bench)
   libcli11-dev         # the headforge CLI
+  libyaml-cpp-dev      # framework/io/config: YAML configs
+  nlohmann-json3-dev   # the CLI's --json output
 )
 
 missing=()

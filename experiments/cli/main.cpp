@@ -1,5 +1,5 @@
-// headforge: one subcommand per verb. A failure (hf::Error or any other exception) ends as one
-// "headforge: error: ..." line on stderr with exit code 1; a command-line usage error exits with 2.
+// headforge: one subcommand per verb. Exit codes: 0 ok; 1 bad input or a failure (hf::Error or any other
+// exception, reported as one "headforge: error: ..." message on stderr); 2 a command-line usage error.
 #include <CLI/CLI.hpp>
 
 #include <exception>
@@ -8,11 +8,21 @@
 #include "experiments/cli/verbs.h"
 #include "framework/core/error.h"
 
+namespace hf::cli {
+namespace {
+int g_exit_code = 0;
+}
+void set_exit_code(int code) { g_exit_code = code; }
+}  // namespace hf::cli
+
 int main(int argc, char** argv) {
   CLI::App app{"headforge: a C++ deep-learning engine for 3D-head texture generation"};
   app.require_subcommand(1);
   try {
     hf::cli::register_demo(app);
+    hf::cli::register_train(app);
+    hf::cli::register_info(app);
+    hf::cli::register_pending(app);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
@@ -25,5 +35,5 @@ int main(int argc, char** argv) {
     std::cerr << "headforge: error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  return hf::cli::g_exit_code;
 }

@@ -1,0 +1,48 @@
+// The design's verbs whose issue has not landed yet: each has its --help, and on use says which issue brings it
+// and exits 1 (never a silent no-op). A verb's row goes when its own file experiments/cli/<verb>.cpp arrives.
+#include <string>
+
+#include "experiments/cli/verbs.h"
+#include "framework/core/error.h"
+
+namespace hf::cli {
+
+namespace {
+
+struct PendingVerb {
+  const char* name;
+  const char* description;
+  const char* lands_with;
+};
+
+constexpr PendingVerb kPending[] = {
+    {"synth", "Make a synthetic scan set (the embedded default)", "issue 5 (scan sets)"},
+    {"import", "Loose files of one real scan (mesh + maps) -> a one-subject scan set with its manifest",
+     "issue 5 (scan sets)"},
+    {"prepare", "Scan set -> HDF5 dataset (maps, masks, split); --check validates only", "issue 5 (scan sets)"},
+    {"encode", "A mesh -> its geometry latent z_g (per part) under a trained geometry model",
+     "issue 6 (the geometry generator)"},
+    {"generate", "Generate heads (geometry, then textures) from a trained pipeline",
+     "issue 6 (geometry; textures with a later texture issue)"},
+    {"retone", "Artist workflow: change a generated head's skin tone", "a later artist-workflow issue"},
+    {"edit", "Artist workflow: edit a generated head's geometry or texture", "a later artist-workflow issue"},
+    {"render", "Preview renders of a head", "a later artist-workflow issue"},
+    {"export", "Export a head for artists: glTF 2.0 / OBJ + MTL with every map", "a later artist-workflow issue"},
+    {"maps", "Deterministic map tools: normals from displacement (FFT), integrate, sobel, ica",
+     "a later texture issue"},
+    {"eval", "The paper's metrics: fid, kid, nn, lip-hue, ita, features, reconstruction", "a later evaluation issue"},
+    {"experiment", "Reproduce a paper table end to end: table1, table2, table3", "a later evaluation issue"},
+};
+
+}  // namespace
+
+void register_pending(CLI::App& app) {
+  for (const PendingVerb& v : kPending) {
+    CLI::App* sub = app.add_subcommand(v.name, std::string(v.description) + " [not available yet: " + v.lands_with + "]");
+    sub->allow_extras();  // whatever arguments it is given, the answer is the same
+    const std::string name = v.name, lands = v.lands_with;
+    sub->callback([name, lands] { HF_FAIL(name, ": not available yet; it lands with ", lands); });
+  }
+}
+
+}  // namespace hf::cli

@@ -1,0 +1,49 @@
+// headforge train CONFIG [k=v ...]: validates the config (a config error exits 1 before anything starts), then
+// --list-keys / --dry-run print to stdout, or run_training trains.
+#include <iostream>
+#include <memory>
+
+#include "experiments/cli/train_run.h"
+#include "experiments/cli/verbs.h"
+#include "experiments/stages/stages.h"
+#include "framework/io/config/training.h"
+
+namespace hf::cli {
+
+namespace {
+
+void run_train(const TrainCliOptions& o) {
+  stages::register_all();
+  if (o.list_keys) {
+    std::cout << format_key_table(Config::resolve_keys(o.config, o.overrides, training_schema()));
+    return;
+  }
+  const Config cfg = load_training_config(o.config, o.overrides);
+  if (o.dry_run) {
+    std::cout << cfg.dump();
+    return;
+  }
+  set_exit_code(run_training(cfg, o));
+}
+
+}  // namespace
+
+void register_train(CLI::App& app) {
+  auto o = std::make_shared<TrainCliOptions>();
+  CLI::App* sub = app.add_subcommand("train", "Train one stage from a YAML config (with dotted key=value overrides)");
+  sub->add_option("config", o->config, "The stage's YAML config, e.g. configs/small/regression.yaml")->required();
+  sub->add_option("overrides", o->overrides, "Overrides of config keys: train.steps=300 optim.lr=1e-3 ...");
+  sub->add_flag("--dry-run", o->dry_run, "Validate and print the fully resolved config (YAML), touching no data");
+  sub->add_flag("--list-keys", o->list_keys, "Print every key that applies to CONFIG: type, default, range, help");
+  sub->add_option("--out", o->out, "Run directory (beats run.dir; default runs/<stage>/<NNNNN>-<name>/)");
+  sub->add_option("--resume", o->resume, "Continue a run: 'auto' (the newest complete checkpoint of the run "
+                                         "directory) or a checkpoint file");
+  sub->add_option("--init", o->init, "Start a new run from another run's checkpoint weights (fine-tuning)");
+  sub->add_flag("--quiet", o->quiet, "No status line or progress logs on stderr");
+  sub->add_option("--log-level", o->log_level, "Logging threshold on stderr")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  sub->callback([o] { run_train(*o); });
+}
+
+}  // namespace hf::cli

@@ -1,0 +1,17 @@
+// Stage `regression`: the demo's fixed synthetic regression (y = sin(3 x0) cos(2 x1), 256 points in [-1, 1]^2)
+// fitted by a `model: {type: mlp}` with an `optim: {type: adam}`. Its config keys; the training code lands beside it.
+#pragma once
+#include "framework/io/config/config.h"
+
+namespace hf::stages {
+
+// model type `mlp`: sizes {in, hidden..., out}, activation between the layers.
+Schema mlp_schema();
+// optim type `adam`: lr, beta1, beta2, eps, weight_decay (framework/optim/adam.h).
+Schema adam_schema();
+// The stage's own sections (model, optim); the shared base keys are added by register_stage.
+Schema regression_schema();
+// Registers model/mlp, optim/adam and stage/regression.
+void register_regression(TypeRegistry& registry = TypeRegistry::global());
+
+}  // namespace hf::stages

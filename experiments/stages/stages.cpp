@@ -1,0 +1,15 @@
+#include "experiments/stages/stages.h"
+
+#include "experiments/stages/regression_schema.h"
+
+namespace hf::stages {
+
+void register_all() {
+  static const bool done = [] {
+    register_regression();
+    return true;
+  }();
+  (void)done;
+}
+
+}  // namespace hf::stages
