@@ -115,23 +115,31 @@ KeySpec& KeySpec::below(double v) { max = v; max_exclusive = true; return *this;
 KeySpec& KeySpec::items_at_least(int64_t n) { min_items = n; return *this; }
 KeySpec& KeySpec::stem_default() { default_is_file_stem = true; return *this; }
 
+namespace {
+std::string number_range(const KeySpec& k) {
+  if (k.min && k.max) {
+    return std::string(k.min_exclusive ? "(" : "[") + format_number(*k.min) + ", " + format_number(*k.max) +
+           (k.max_exclusive ? ")" : "]");
+  }
+  if (k.min) return std::string(k.min_exclusive ? "> " : ">= ") + format_number(*k.min);
+  if (k.max) return std::string(k.max_exclusive ? "< " : "<= ") + format_number(*k.max);
+  return "";
+}
+}  // namespace
+
 std::string KeySpec::range_text() const {
   if (type == KeyType::Enum) {
     std::string s;
     for (size_t i = 0; i < choices.size(); ++i) s += (i ? "|" : "") + choices[i];
     return s;
   }
-  if (min && max) {
-    return std::string(min_exclusive ? "(" : "[") + format_number(*min) + ", " + format_number(*max) +
-           (max_exclusive ? ")" : "]");
-  }
-  if (min) return std::string(min_exclusive ? "> " : ">= ") + format_number(*min);
-  if (max) return std::string(max_exclusive ? "< " : "<= ") + format_number(*max);
-  return "";
+  const std::string r = number_range(*this);
+  if (is_list(type) && min_items > 0) return (r.empty() ? "" : r + ", ") + std::to_string(min_items) + "+ items";
+  return r;
 }
 
 std::string KeySpec::expectation() const {
-  std::string range = range_text();
+  const std::string range = type == KeyType::Enum ? range_text() : number_range(*this);
   auto ranged = [&](std::string what) {
     if (range.empty()) return what;
     return what + (range[0] == '[' || range[0] == '(' ? " in " : " ") + range;
@@ -523,7 +531,7 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 
 std::string suggestion(const std::string& key, const FlatSchema& flat) {
   std::string best;
-  size_t best_d = std::max<size_t>(2, key.size() / 3) + 1;
+  size_t best_d = std::max<size_t>(2, key.size() / 4) + 1;  // closer than that is a typo, not a different key
   auto consider = [&](const std::string& candidate) {
     size_t d = edit_distance(key, candidate);
     if (d < best_d) best_d = d, best = candidate;
