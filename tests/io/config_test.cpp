@@ -257,6 +257,16 @@ TEST_F(ConfigTest, IncludesMergeInOrderAndOverridesComeLast) {
   EXPECT_EQ(over.origin("train.steps").where(), "override 'train.steps=7'");
 }
 
+TEST_F(ConfigTest, AnEmptySectionKeepsItsLayersAndAnEmptyConfigSaysSo) {
+  write("base.yaml", kGood);
+  Config cfg = load(write("x.yaml", "defaults: base.yaml\ntrain:\nrun:\n  dir: out\n"));
+  EXPECT_EQ(cfg.get_int("train.steps"), 10);
+  EXPECT_EQ(cfg.get_int("run.seed"), 3);
+  EXPECT_EQ(cfg.get_path("run.dir"), fs::path("out"));
+  Config empty;
+  EXPECT_THROW(empty.get_int("train.steps"), Error);
+}
+
 TEST_F(ConfigTest, DefaultsAreFilledIn) {
   Config cfg = load(write("my-run.yaml", kGood));
   EXPECT_EQ(cfg.get_string("run.name"), "my-run");  // the file's stem

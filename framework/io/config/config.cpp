@@ -311,6 +311,7 @@ Value from_yaml(const YAML::Node& node, const std::string& source, const std::st
 
 // Recursive merge: maps merge key by key, anything else replaces.
 void merge_into(Value& dst, Value src) {
+  if (dst.kind == Value::Kind::Map && src.kind == Value::Kind::Null) return;  // an empty `train:` keeps the layers'
   if (dst.kind == Value::Kind::Map && src.kind == Value::Kind::Map) {
     for (auto& [k, v] : src.map) {
       if (Value* old = dst.find(k)) merge_into(*old, std::move(v));
@@ -729,18 +730,23 @@ std::vector<KeySpec> Config::resolve_keys(const fs::path& file, const std::vecto
 
 std::string Config::full_key(std::string_view key) const { return join(prefix_, std::string(key)); }
 
+const Config::Data& Config::data() const {
+  HF_CHECK(data_ != nullptr, "config: this Config is empty (default-constructed, never loaded)");
+  return *data_;
+}
+
 bool Config::has(std::string_view key) const {
   const std::string full = full_key(key);
-  return data_->flat.index.count(full) || data_->flat.sections.count(full);
+  return data().flat.index.count(full) || data().flat.sections.count(full);
 }
 
 const KeySpec& Config::spec(std::string_view key) const {
   const std::string full = full_key(key);
-  auto it = data_->flat.index.find(full);
-  if (it == data_->flat.index.end()) {
-    HF_FAIL("config: no key '", full, "'", suggestion(full, data_->flat));
+  auto it = data().flat.index.find(full);
+  if (it == data().flat.index.end()) {
+    HF_FAIL("config: no key '", full, "'", suggestion(full, data().flat));
   }
-  return data_->flat.keys[it->second];
+  return data().flat.keys[it->second];
 }
 
 namespace {
@@ -754,27 +760,27 @@ void expect_type(const KeySpec& spec, std::initializer_list<KeyType> types, cons
 int64_t Config::get_int(std::string_view key) const {
   const KeySpec& s = spec(key);
   expect_type(s, {KeyType::Int}, "get_int");
-  return *parse_int(checked_value(*data_, s.key).scalar);
+  return *parse_int(checked_value(data(), s.key).scalar);
 }
 double Config::get_double(std::string_view key) const {
   const KeySpec& s = spec(key);
   expect_type(s, {KeyType::Float, KeyType::Int}, "get_double");
-  return *parse_double(checked_value(*data_, s.key).scalar);
+  return *parse_double(checked_value(data(), s.key).scalar);
 }
 bool Config::get_bool(std::string_view key) const {
   const KeySpec& s = spec(key);
   expect_type(s, {KeyType::Bool}, "get_bool");
-  return checked_value(*data_, s.key).scalar == "true";
+  return checked_value(data(), s.key).scalar == "true";
 }
 std::string Config::get_string(std::string_view key) const {
   const KeySpec& s = spec(key);
   expect_type(s, {KeyType::String, KeyType::Path, KeyType::Enum}, "get_string");
-  return checked_value(*data_, s.key).scalar;
+  return checked_value(data(), s.key).scalar;
 }
 fs::path Config::get_path(std::string_view key) const {
   const KeySpec& s = spec(key);
   expect_type(s, {KeyType::Path}, "get_path");
-  return checked_value(*data_, s.key).scalar;
+  return checked_value(data(), s.key).scalar;
 }
 
 template <>
@@ -782,7 +788,7 @@ std::vector<int64_t> Config::get_list<int64_t>(std::string_view key) const {
   const KeySpec& s = spec(key);
   expect_type(s, {KeyType::IntList}, "get_list<int64_t>");
   std::vector<int64_t> out;
-  for (const auto& item : checked_value(*data_, s.key).items) out.push_back(*parse_int(item));
+  for (const auto& item : checked_value(data(), s.key).items) out.push_back(*parse_int(item));
   return out;
 }
 template <>
@@ -790,7 +796,7 @@ std::vector<int> Config::get_list<int>(std::string_view key) const {
   const KeySpec& s = spec(key);
   expect_type(s, {KeyType::IntList}, "get_list<int>");
   std::vector<int> out;
-  for (const auto& item : checked_value(*data_, s.key).items) {
+  for (const auto& item : checked_value(data(), s.key).items) {
     const int64_t v = *parse_int(item);
     HF_CHECK(v >= INT32_MIN && v <= INT32_MAX, "config: ", s.key, ": ", v, " does not fit an int");
     out.push_back(static_cast<int>(v));
@@ -802,19 +808,19 @@ std::vector<double> Config::get_list<double>(std::string_view key) const {
   const KeySpec& s = spec(key);
   expect_type(s, {KeyType::FloatList, KeyType::IntList}, "get_list<double>");
   std::vector<double> out;
-  for (const auto& item : checked_value(*data_, s.key).items) out.push_back(*parse_double(item));
+  for (const auto& item : checked_value(data(), s.key).items) out.push_back(*parse_double(item));
   return out;
 }
 template <>
 std::vector<std::string> Config::get_list<std::string>(std::string_view key) const {
   const KeySpec& s = spec(key);
   expect_type(s, {KeyType::StringList}, "get_list<std::string>");
-  return checked_value(*data_, s.key).items;
+  return checked_value(data(), s.key).items;
 }
 
 Config Config::section(std::string_view key) const {
   const std::string full = full_key(key);
-  HF_CHECK(data_->flat.sections.count(full), "config: no section '", full, "'", suggestion(full, data_->flat));
+  HF_CHECK(data().flat.sections.count(full), "config: no section '", full, "'", suggestion(full, data().flat));
   Config c = *this;
   c.prefix_ = full;
   return c;
@@ -822,21 +828,21 @@ Config Config::section(std::string_view key) const {
 
 std::string Config::type_of(std::string_view key) const {
   const std::string full = full_key(key);
-  auto it = data_->flat.types.find(full);
-  HF_CHECK(it != data_->flat.types.end(), "config: '", full.empty() ? "(root)" : full, "' is not a typed section");
+  auto it = data().flat.types.find(full);
+  HF_CHECK(it != data().flat.types.end(), "config: '", full.empty() ? "(root)" : full, "' is not a typed section");
   return it->second;
 }
 
-ConfigOrigin Config::origin(std::string_view key) const { return checked_value(*data_, spec(key).key).origin; }
+ConfigOrigin Config::origin(std::string_view key) const { return checked_value(data(), spec(key).key).origin; }
 
 std::vector<KeySpec> Config::keys() const {
   std::vector<KeySpec> out;
-  for (const auto& k : data_->flat.keys)
+  for (const auto& k : data().flat.keys)
     if (prefix_.empty() || k.key.rfind(prefix_ + ".", 0) == 0) out.push_back(k);
   return out;
 }
 
-const fs::path& Config::file() const { return data_->file; }
+const fs::path& Config::file() const { return data().file; }
 
 namespace {
 // Scalars that YAML would read back as null (or that are empty) are quoted so a string stays a string.
@@ -882,8 +888,8 @@ std::string Config::dump() const {
   for (const auto& k : keys()) {
     DumpNode* n = &root;
     for (const auto& part : split_dotted(k.key.substr(skip))) n = &n->child(part);
-    n->spec = &data_->flat.keys[data_->flat.index.at(k.key)];
-    n->value = &data_->values.at(k.key);
+    n->spec = &data().flat.keys[data().flat.index.at(k.key)];
+    n->value = &data().values.at(k.key);
   }
   YAML::Emitter e;
   emit(e, root);

@@ -139,9 +139,19 @@ class Config {
 
  private:
   std::string full_key(std::string_view key) const;
+  const Data& data() const;  // throws on a default-constructed Config
   std::shared_ptr<const Data> data_;
   std::string prefix_;
 };
+
+template <>
+std::vector<int64_t> Config::get_list<int64_t>(std::string_view key) const;
+template <>
+std::vector<int> Config::get_list<int>(std::string_view key) const;
+template <>
+std::vector<double> Config::get_list<double>(std::string_view key) const;
+template <>
+std::vector<std::string> Config::get_list<std::string>(std::string_view key) const;
 
 // A table of keys for --list-keys: key, type, default, range, help; one line each.
 std::string format_key_table(const std::vector<KeySpec>& keys);
