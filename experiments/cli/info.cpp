@@ -30,14 +30,14 @@ PathKind classify(const fs::path& p) {
 }
 
 // The config's resolved values as JSON, typed by the schema: numbers, booleans, strings, arrays.
-nlohmann::json config_json(const Config& cfg) {
-  nlohmann::json out = nlohmann::json::object();
+nlohmann::ordered_json config_json(const Config& cfg) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
   for (const KeySpec& k : cfg.keys()) {
-    nlohmann::json* at = &out;
+    nlohmann::ordered_json* at = &out;
     std::string rest = k.key;
     for (size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1))
       at = &(*at)[rest.substr(0, dot)];
-    nlohmann::json& v = (*at)[rest];
+    nlohmann::ordered_json& v = (*at)[rest];
     switch (k.type) {
       case KeyType::Int: v = cfg.get_int(k.key); break;
       case KeyType::Float: v = cfg.get_double(k.key); break;
@@ -58,7 +58,7 @@ void info_config(const fs::path& p, bool json) {
   stages::register_all();
   const Config cfg = load_training_config(p);
   if (json) {
-    nlohmann::json out = {{"kind", "config"}, {"path", p.string()}, {"stage", cfg.type_of("")},
+    nlohmann::ordered_json out = {{"kind", "config"}, {"path", p.string()}, {"stage", cfg.type_of("")},
                           {"config", config_json(cfg)}};
     std::cout << out.dump(2) << "\n";
   } else {
