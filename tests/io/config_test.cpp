@@ -186,6 +186,13 @@ TEST_F(ConfigTest, MissingRequiredKey) {
             name("y.yaml") + ":1: stage: missing (expected a stage type: one of regression)");
 }
 
+TEST_F(ConfigTest, CrossKeyCheckNamesTheKey) {
+  EXPECT_EQ(error_of(write("x.yaml", replace_line(kGood, 9, "  sizes: [3, 8, 1]"))),
+            name("x.yaml") + ":9: model.sizes: expected 2 inputs and 1 output for the regression ([2, ..., 1]), got [3, 8, 1]");
+  EXPECT_EQ(error_of(write("y.yaml", kGood), {"model.sizes=[2,4]"}),
+            "override 'model.sizes=[2,4]': model.sizes: expected 2 inputs and 1 output for the regression ([2, ..., 1]), got [2, 4]");
+}
+
 TEST_F(ConfigTest, TopLevelMustBeAMap) {
   EXPECT_EQ(error_of(write("x.yaml", "- a\n- b\n")), name("x.yaml") + ":1: expected a map of keys at the top level, got a list");
   EXPECT_EQ(error_of(write("y.yaml", "just text\n")), name("y.yaml") + ":1: expected a map of keys at the top level, got \"just text\"");

@@ -177,6 +177,10 @@ Schema& Schema::add(TypedSection section) {
   entries_.emplace_back(std::move(section));
   return *this;
 }
+Schema& Schema::add(KeyCheck check) {
+  entries_.emplace_back(std::move(check));
+  return *this;
+}
 Schema& Schema::add(const Schema& other) {
   entries_.insert(entries_.end(), other.entries_.begin(), other.entries_.end());
   return *this;
@@ -450,6 +454,7 @@ Value load_tree(const fs::path& file, const std::vector<std::string>& overrides)
 
 struct FlatSchema {
   std::vector<KeySpec> keys;
+  std::vector<std::pair<std::string, KeyCheck>> checks;  // the section it runs on, the check (key made full)
   std::map<std::string, size_t> index;
   std::set<std::string> sections;             // every proper prefix of a key ("" excluded)
   std::map<std::string, std::string> types;   // typed section -> its type name
@@ -473,6 +478,12 @@ void resolve(const Schema& schema, const std::string& prefix, const Value& tree,
       KeySpec s = *spec;
       s.key = join(prefix, s.key);
       flat.add(std::move(s));
+      continue;
+    }
+    if (const auto* check = std::get_if<KeyCheck>(&entry)) {
+      KeyCheck c = *check;
+      c.key = join(prefix, c.key);
+      flat.checks.emplace_back(prefix, std::move(c));
       continue;
     }
     const auto& ts = std::get<TypedSection>(entry);
@@ -717,6 +728,19 @@ Config Config::load(const fs::path& file, const std::vector<std::string>& overri
   }
   Config cfg;
   cfg.data_ = std::move(data);
+  for (const auto& [section, check] : cfg.data_->flat.checks) {
+    const Config view = section.empty() ? cfg : cfg.section(section);
+    if (auto problem = check.test(view)) {
+      const auto it = cfg.data_->values.find(check.key);
+      const std::string where = it != cfg.data_->values.end() ? it->second.origin.where() : file.lexically_normal().string();
+      errors.push_back(where + ": " + check.key + ": " + *problem);
+    }
+  }
+  if (!errors.empty()) {
+    std::string msg;
+    for (size_t i = 0; i < errors.size(); ++i) msg += (i ? "\n" : "") + errors[i];
+    throw Error(msg);
+  }
   return cfg;
 }
 

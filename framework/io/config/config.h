@@ -7,6 +7,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -67,12 +68,22 @@ struct TypedSection {
   std::string help{};
 };
 
+class Config;
+
+// A check across keys, run on a valid config: `test` sees the section holding the schema and returns a message
+// (what was expected, what was got) when it fails; the error names `key`'s file, line and full dotted name.
+struct KeyCheck {
+  std::string key{};  // relative to the schema holding the check
+  std::function<std::optional<std::string>(const Config& section)> test{};
+};
+
 // The keys of one component, in declaration order (the resolved config is dumped in that order).
 class Schema {
  public:
-  using Entry = std::variant<KeySpec, TypedSection>;
+  using Entry = std::variant<KeySpec, TypedSection, KeyCheck>;
   Schema& add(KeySpec spec);
   Schema& add(TypedSection section);
+  Schema& add(KeyCheck check);
   Schema& add(const Schema& other);  // other's entries, appended
   const std::vector<Entry>& entries() const { return entries_; }
 
