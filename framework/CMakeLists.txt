@@ -25,3 +25,6 @@ foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
 endforeach()
 find_package(OpenMesh CONFIG REQUIRED)
 target_link_libraries(hf_framework PUBLIC OpenImageIO::OpenImageIO OpenMeshCore)
+# io/config: layered YAML configs with schemas.
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(hf_framework PUBLIC yaml-cpp)

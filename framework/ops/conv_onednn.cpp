@@ -472,10 +472,7 @@ void check_f32(const char* op, const Tensor& a, const Tensor& b) {
            a.describe(), " and ", b.describe());
 }
 
-const ConvKernels& reference() {
-  HF_CHECK(&conv_reference_kernels != nullptr, "conv (onednn): float64 needs the reference kernels, not linked");
-  return conv_reference_kernels();
-}
+const ConvKernels& reference() { return conv_reference_kernels(); }
 
 Tensor forward(const Tensor& x, const Tensor& w, const Conv2dGeometry& g) {
   if (x.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().forward(x, w, g);
