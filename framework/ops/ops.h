@@ -7,6 +7,7 @@
 #include "framework/ops/arith.h"
 #include "framework/ops/broadcast.h"
 #include "framework/ops/concat.h"
+#include "framework/ops/conv.h"
 #include "framework/ops/dropout.h"
 #include "framework/ops/elementwise.h"
 #include "framework/ops/index.h"
