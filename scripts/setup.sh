@@ -26,6 +26,9 @@ packages=(
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev     # bench/ (headforge-bench)
   libcli11-dev         # the headforge CLI
+  libhdf5-dev          # checkpoints (HDF5 C API)
+  libssl-dev           # SHA-256 of checkpoint parameters (libcrypto)
+  nlohmann-json3-dev   # stats.jsonl and --json output
 )
 
 missing=()

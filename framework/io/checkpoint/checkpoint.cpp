@@ -1,0 +1,605 @@
+#include "framework/io/checkpoint/checkpoint.h"
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <openssl/evp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "framework/autograd/grad_mode.h"
+#include "framework/core/error.h"
+
+namespace hf::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// HDF5 prints its own error stack on every failed call; ours names the file instead.
+void silence_hdf5() {
+  static const bool done = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)done;
+}
+
+// An HDF5 identifier closed by the matching H5?close on scope exit.
+class H5 {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  H5() = default;
+  H5(hid_t id, Closer close) : id_(id), close_(close) {}
+  H5(const H5&) = delete;
+  H5& operator=(const H5&) = delete;
+  H5(H5&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  H5& operator=(H5&& o) noexcept {
+    reset();
+    id_ = o.id_;
+    close_ = o.close_;
+    o.id_ = -1;
+    return *this;
+  }
+  ~H5() { reset(); }
+  void reset() {
+    if (id_ >= 0 && close_) close_(id_);
+    id_ = -1;
+  }
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+  // Closes now and reports whether HDF5 managed to (a file's close flushes it).
+  bool close() {
+    herr_t r = (id_ >= 0 && close_) ? close_(id_) : 0;
+    id_ = -1;
+    return r >= 0;
+  }
+
+ private:
+  hid_t id_ = -1;
+  Closer close_ = nullptr;
+};
+
+// Every HDF5 access of one file goes through here, so each failure names the file and the object.
+struct File {
+  fs::path path;
+  H5 file;
+
+  [[noreturn]] void fail(const std::string& what) const { HF_FAIL("checkpoint ", path.string(), ": ", what); }
+
+  H5 create_group(hid_t parent, const std::string& name, const std::string& where) const {
+    H5 gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+    // Link creation order tracked, so the state_dict order survives a round trip.
+    if (!gcpl.ok() || H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0)
+      fail("cannot set up group '" + where + "'");
+    H5 g(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
+    if (!g.ok()) fail("cannot create group '" + where + "'");
+    return g;
+  }
+  bool has(hid_t parent, const std::string& name) const {
+    return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0;
+  }
+  H5 open_group(hid_t parent, const std::string& name, const std::string& where) const {
+    if (!has(parent, name)) fail("missing group '" + where + "'");
+    H5 g(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), H5Gclose);
+    if (!g.ok()) fail("cannot open group '" + where + "' (truncated or corrupt file?)");
+    return g;
+  }
+  // Member names of a group in creation order (name order for files written without tracking).
+  std::vector<std::string> members(hid_t group, const std::string& where) const {
+    std::vector<std::string> names;
+    auto collect = [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+      static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+      return 0;
+    };
+    hsize_t idx = 0;
+    if (H5Literate(group, H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx, collect, &names) < 0) {
+      names.clear();
+      idx = 0;
+      if (H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &idx, collect, &names) < 0)
+        fail("cannot list group '" + where + "' (truncated or corrupt file?)");
+    }
+    return names;
+  }
+
+  // --- attributes ---------------------------------------------------------------------------------
+  void write_attr_string(hid_t obj, const char* name, const std::string& value) const {
+    H5 type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), std::max<size_t>(value.size(), 1));
+    H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
+    H5 space(H5Screate(H5S_SCALAR), H5Sclose);
+    H5 attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    std::string buf = value.empty() ? std::string(1, '\0') : value;
+    if (!attr.ok() || H5Awrite(attr.get(), type.get(), buf.data()) < 0) fail(std::string("cannot write attribute '") + name + "'");
+  }
+  template <typename T>
+  void write_attr_number(hid_t obj, const char* name, T value, hid_t file_type, hid_t mem_type) const {
+    H5 space(H5Screate(H5S_SCALAR), H5Sclose);
+    H5 attr(H5Acreate2(obj, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!attr.ok() || H5Awrite(attr.get(), mem_type, &value) < 0) fail(std::string("cannot write attribute '") + name + "'");
+  }
+  H5 open_attr(hid_t obj, const char* name, const std::string& where) const {
+    if (H5Aexists(obj, name) <= 0) fail("missing attribute '" + where + "'");
+    H5 attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+    if (!attr.ok()) fail("cannot open attribute '" + where + "'");
+    return attr;
+  }
+  std::string read_attr_string(hid_t obj, const char* name, const std::string& where) const {
+    H5 attr = open_attr(obj, name, where);
+    H5 type(H5Aget_type(attr.get()), H5Tclose);
+    if (H5Tget_class(type.get()) != H5T_STRING) fail("attribute '" + where + "' is not a string");
+    if (H5Tis_variable_str(type.get()) > 0) {
+      H5 mem(H5Tcopy(H5T_C_S1), H5Tclose);
+      H5Tset_size(mem.get(), H5T_VARIABLE);
+      char* s = nullptr;
+      if (H5Aread(attr.get(), mem.get(), &s) < 0) fail("cannot read attribute '" + where + "'");
+      std::string out = s ? s : "";
+      H5free_memory(s);
+      return out;
+    }
+    size_t n = H5Tget_size(type.get());
+    std::string buf(n, '\0');
+    if (H5Aread(attr.get(), type.get(), buf.data()) < 0) fail("cannot read attribute '" + where + "'");
+    buf.resize(std::strlen(buf.c_str()));
+    return buf;
+  }
+  template <typename T>
+  T read_attr_number(hid_t obj, const char* name, const std::string& where, hid_t mem_type, H5T_class_t cls) const {
+    H5 attr = open_attr(obj, name, where);
+    H5 type(H5Aget_type(attr.get()), H5Tclose);
+    if (H5Tget_class(type.get()) != cls) fail("attribute '" + where + "' has the wrong type");
+    T v{};
+    if (H5Aread(attr.get(), mem_type, &v) < 0) fail("cannot read attribute '" + where + "'");
+    return v;
+  }
+
+  // --- datasets -----------------------------------------------------------------------------------
+  void write_string_dataset(hid_t parent, const char* name, const std::string& value) const {
+    H5 type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), std::max<size_t>(value.size(), 1));
+    H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
+    H5 space(H5Screate(H5S_SCALAR), H5Sclose);
+    H5 ds(H5Dcreate2(parent, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    std::string buf = value.empty() ? std::string(1, '\0') : value;
+    if (!ds.ok() || H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+      fail(std::string("cannot write dataset '") + name + "'");
+  }
+  std::string read_string_dataset(hid_t parent, const char* name) const {
+    if (!has(parent, name)) fail(std::string("missing dataset '") + name + "'");
+    H5 ds(H5Dopen2(parent, name, H5P_DEFAULT), H5Dclose);
+    if (!ds.ok()) fail(std::string("cannot open dataset '") + name + "'");
+    H5 type(H5Dget_type(ds.get()), H5Tclose);
+    if (H5Tget_class(type.get()) != H5T_STRING) fail(std::string("dataset '") + name + "' is not a string");
+    if (H5Tis_variable_str(type.get()) > 0) {
+      H5 mem(H5Tcopy(H5T_C_S1), H5Tclose);
+      H5Tset_size(mem.get(), H5T_VARIABLE);
+      char* s = nullptr;
+      if (H5Dread(ds.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &s) < 0)
+        fail(std::string("cannot read dataset '") + name + "'");
+      std::string out = s ? s : "";
+      H5free_memory(s);
+      return out;
+    }
+    std::string buf(H5Tget_size(type.get()), '\0');
+    if (H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+      fail(std::string("cannot read dataset '") + name + "'");
+    buf.resize(std::strlen(buf.c_str()));
+    return buf;
+  }
+
+  static hid_t file_type_of(DType t) {
+    switch (t) {
+      case DType::f32: return H5T_IEEE_F32LE;
+      case DType::f64: return H5T_IEEE_F64LE;
+      case DType::i64: return H5T_STD_I64LE;
+      case DType::u8: return H5T_STD_U8LE;
+    }
+    return H5T_IEEE_F32LE;
+  }
+  static hid_t mem_type_of(DType t) {
+    switch (t) {
+      case DType::f32: return H5T_NATIVE_FLOAT;
+      case DType::f64: return H5T_NATIVE_DOUBLE;
+      case DType::i64: return H5T_NATIVE_INT64;
+      case DType::u8: return H5T_NATIVE_UINT8;
+    }
+    return H5T_NATIVE_FLOAT;
+  }
+
+  void write_tensor(hid_t parent, const std::string& name, const Tensor& t, const std::string& where) const {
+    if (!t.defined()) fail("tensor '" + where + "' is undefined");
+    Tensor c = (t.is_contiguous() && t.offset() == 0) ? t : t.contiguous_copy();
+    std::vector<hsize_t> dims(c.shape().begin(), c.shape().end());
+    H5 space(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+             H5Sclose);
+    H5 ds(H5Dcreate2(parent, name.c_str(), file_type_of(c.dtype()), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+          H5Dclose);
+    if (!ds.ok()) fail("cannot create dataset '" + where + "'");
+    if (c.numel() > 0 && H5Dwrite(ds.get(), mem_type_of(c.dtype()), H5S_ALL, H5S_ALL, H5P_DEFAULT, c.raw_data()) < 0)
+      fail("cannot write tensor '" + where + "'");
+  }
+
+  Tensor read_tensor(hid_t parent, const std::string& name, const std::string& where) const {
+    H5 ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!ds.ok()) fail("cannot open tensor '" + where + "' (truncated or corrupt file?)");
+    H5 type(H5Dget_type(ds.get()), H5Tclose);
+    H5 space(H5Dget_space(ds.get()), H5Sclose);
+    if (!type.ok() || !space.ok()) fail("cannot read the type of tensor '" + where + "'");
+    const H5T_class_t cls = H5Tget_class(type.get());
+    const size_t size = H5Tget_size(type.get());
+    DType dt;
+    if (cls == H5T_FLOAT && size == 4) {
+      dt = DType::f32;
+    } else if (cls == H5T_FLOAT && size == 8) {
+      dt = DType::f64;
+    } else if (cls == H5T_INTEGER && size == 8 && H5Tget_sign(type.get()) == H5T_SGN_2) {
+      dt = DType::i64;
+    } else if (cls == H5T_INTEGER && size == 1 && H5Tget_sign(type.get()) == H5T_SGN_NONE) {
+      dt = DType::u8;
+    } else {
+      fail("tensor '" + where + "' has an element type headforge does not read (expected float32, float64, int64 or uint8)");
+    }
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank < 0) fail("cannot read the shape of tensor '" + where + "'");
+    std::vector<hsize_t> dims(static_cast<size_t>(rank));
+    if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+    Shape shape(dims.begin(), dims.end());
+    Tensor t = Tensor::empty(shape, dt);
+    if (t.numel() > 0 && H5Dread(ds.get(), mem_type_of(dt), H5S_ALL, H5S_ALL, H5P_DEFAULT, t.raw_data()) < 0)
+      fail("cannot read tensor '" + where + "' (truncated or corrupt file?)");
+    return t;
+  }
+
+  template <typename T>
+  void write_scalar(hid_t parent, const std::string& name, T v, hid_t file_type, hid_t mem_type, const std::string& where) const {
+    H5 space(H5Screate(H5S_SCALAR), H5Sclose);
+    H5 ds(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    if (!ds.ok() || H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
+      fail("cannot write '" + where + "'");
+  }
+  template <typename T>
+  T read_scalar(hid_t parent, const std::string& name, hid_t mem_type, H5T_class_t cls, const std::string& where) const {
+    H5 ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!ds.ok()) fail("cannot open '" + where + "'");
+    H5 type(H5Dget_type(ds.get()), H5Tclose);
+    H5 space(H5Dget_space(ds.get()), H5Sclose);
+    if (H5Tget_class(type.get()) != cls || H5Sget_simple_extent_npoints(space.get()) != 1)
+      fail("'" + where + "' should be one " + (cls == H5T_INTEGER ? "integer" : "real number"));
+    T v{};
+    if (H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0) fail("cannot read '" + where + "'");
+    return v;
+  }
+
+  // --- composite parts ------------------------------------------------------------------------------
+  void write_named(hid_t parent, const char* name, const NamedTensors& ts, const std::string& where) const {
+    H5 g = create_group(parent, name, where);
+    std::set<std::string> seen;
+    for (const auto& [n, t] : ts) {
+      if (n.empty() || n.find('/') != std::string::npos) fail("tensor name '" + n + "' in '" + where + "' is empty or holds '/'");
+      if (!seen.insert(n).second) fail("tensor '" + where + "/" + n + "' appears twice");
+      write_tensor(g.get(), n, t, where + "/" + n);
+    }
+  }
+  NamedTensors read_named(hid_t parent, const char* name, const std::string& where) const {
+    H5 g = open_group(parent, name, where);
+    NamedTensors out;
+    for (const auto& n : members(g.get(), where)) out.emplace_back(n, read_tensor(g.get(), n, where + "/" + n));
+    return out;
+  }
+
+  void write_module(hid_t parent, const char* name, const ModuleState& m) const {
+    H5 g = create_group(parent, name, name);
+    write_named(g.get(), "parameters", m.parameters, std::string(name) + "/parameters");
+    write_named(g.get(), "buffers", m.buffers, std::string(name) + "/buffers");
+  }
+  ModuleState read_module(hid_t parent, const char* name) const {
+    H5 g = open_group(parent, name, name);
+    return {read_named(g.get(), "parameters", std::string(name) + "/parameters"),
+            read_named(g.get(), "buffers", std::string(name) + "/buffers")};
+  }
+
+  void write_saved(hid_t parent, const std::string& name, const SavedState& s, const std::string& where) const {
+    H5 g = create_group(parent, name, where);
+    write_named(g.get(), "tensors", s.tensors, where + "/tensors");
+    H5 c = create_group(g.get(), "counters", where + "/counters");
+    for (const auto& [k, v] : s.counters) write_scalar<int64_t>(c.get(), k, v, H5T_STD_I64LE, H5T_NATIVE_INT64, where + "/counters/" + k);
+    H5 r = create_group(g.get(), "scalars", where + "/scalars");
+    for (const auto& [k, v] : s.scalars) write_scalar<double>(r.get(), k, v, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, where + "/scalars/" + k);
+  }
+  SavedState read_saved(hid_t parent, const std::string& name, const std::string& where) const {
+    H5 g = open_group(parent, name, where);
+    SavedState s;
+    s.tensors = read_named(g.get(), "tensors", where + "/tensors");
+    H5 c = open_group(g.get(), "counters", where + "/counters");
+    for (const auto& k : members(c.get(), where + "/counters"))
+      s.counters.emplace_back(k, read_scalar<int64_t>(c.get(), k, H5T_NATIVE_INT64, H5T_INTEGER, where + "/counters/" + k));
+    H5 r = open_group(g.get(), "scalars", where + "/scalars");
+    for (const auto& k : members(r.get(), where + "/scalars"))
+      s.scalars.emplace_back(k, read_scalar<double>(r.get(), k, H5T_NATIVE_DOUBLE, H5T_FLOAT, where + "/scalars/" + k));
+    return s;
+  }
+};
+
+// The on-disk record of one Generator::State (a compound, so h5dump shows its fields).
+struct RngRecord {
+  uint64_t state, inc;
+  uint8_t has_spare;
+  double spare;
+};
+H5 rng_type() {
+  H5 t(H5Tcreate(H5T_COMPOUND, sizeof(RngRecord)), H5Tclose);
+  H5Tinsert(t.get(), "state", HOFFSET(RngRecord, state), H5T_NATIVE_UINT64);
+  H5Tinsert(t.get(), "inc", HOFFSET(RngRecord, inc), H5T_NATIVE_UINT64);
+  H5Tinsert(t.get(), "has_spare", HOFFSET(RngRecord, has_spare), H5T_NATIVE_UINT8);
+  H5Tinsert(t.get(), "spare", HOFFSET(RngRecord, spare), H5T_NATIVE_DOUBLE);
+  return t;
+}
+
+void fsync_path(const fs::path& p, bool directory) {
+  int fd = ::open(p.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+void write_file(const File& f, const Checkpoint& ck) {
+  hid_t root = f.file.get();
+  f.write_attr_string(root, "format", kCheckpointFormat);
+  f.write_attr_number<int64_t>(root, "format_version", ck.format_version, H5T_STD_I64LE, H5T_NATIVE_INT64);
+  f.write_attr_string(root, "model_type", ck.model_type);
+  f.write_attr_string(root, "git_revision", ck.git_revision);
+  f.write_attr_number<int64_t>(root, "step", ck.step, H5T_STD_I64LE, H5T_NATIVE_INT64);
+  f.write_attr_number<int64_t>(root, "images_seen", ck.images_seen, H5T_STD_I64LE, H5T_NATIVE_INT64);
+  f.write_attr_number<int64_t>(root, "epoch", ck.epoch, H5T_STD_I64LE, H5T_NATIVE_INT64);
+  f.write_attr_number<double>(root, "elapsed_s", ck.elapsed_s, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+  f.write_string_dataset(root, "config", ck.config_yaml);
+  f.write_module(root, "model", ck.model);
+  if (!ck.ema.empty()) f.write_module(root, "ema", ck.ema);
+  {
+    H5 g = f.create_group(root, "optimizers", "optimizers");
+    std::set<std::string> seen;
+    for (const auto& [name, s] : ck.optimizers) {
+      if (!seen.insert(name).second) f.fail("optimiser '" + name + "' appears twice");
+      f.write_saved(g.get(), name, s, "optimizers/" + name);
+    }
+  }
+  {
+    H5 g = f.create_group(root, "rng", "rng");
+    H5 type = rng_type();
+    H5 space(H5Screate(H5S_SCALAR), H5Sclose);
+    for (const auto& [name, s] : ck.rngs) {
+      RngRecord rec{s.state, s.inc, static_cast<uint8_t>(s.has_spare ? 1 : 0), s.spare};
+      H5 ds(H5Dcreate2(g.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+      if (!ds.ok() || H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &rec) < 0)
+        f.fail("cannot write random stream 'rng/" + name + "'");
+    }
+  }
+  f.write_saved(root, "data", ck.data_cursor, "data");
+}
+
+}  // namespace
+
+StateDict ModuleState::state_dict() const {
+  StateDict d = parameters;
+  d.insert(d.end(), buffers.begin(), buffers.end());
+  return d;
+}
+
+ModuleState module_state(const Module& m) { return {m.named_parameters(), m.named_buffers()}; }
+
+void save_checkpoint(const fs::path& file, const Checkpoint& ck) {
+  silence_hdf5();
+  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  HF_CHECK(!ec, "checkpoint ", file.string(), ": cannot create folder ", dir.string(), " (", ec.message(), ")");
+  // A hidden temp name in the same folder: rename() is then atomic, and loaders never pick it up.
+  std::string tmp_name = ".";
+  tmp_name += file.filename().string();
+  tmp_name += ".tmp.";
+  tmp_name += std::to_string(::getpid());
+  const fs::path tmp = dir / tmp_name;
+  File f{tmp, H5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose)};
+  if (!f.file.ok()) HF_FAIL("checkpoint ", file.string(), ": cannot create ", tmp.string());
+  try {
+    write_file(f, ck);
+    if (!f.file.close()) f.fail("cannot flush the file");
+  } catch (...) {
+    f.file.reset();
+    fs::remove(tmp, ec);
+    throw;
+  }
+  fsync_path(tmp, false);
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    std::error_code ignore;
+    fs::remove(tmp, ignore);
+    HF_FAIL("checkpoint ", file.string(), ": cannot rename ", tmp.string(), " into place (", ec.message(), ")");
+  }
+  fsync_path(dir, true);
+}
+
+bool is_checkpoint_file(const fs::path& file) {
+  silence_hdf5();
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return false;
+  if (H5Fis_hdf5(file.c_str()) <= 0) return false;
+  H5 h(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!h.ok()) return false;
+  File f{file, std::move(h)};
+  try {
+    return f.read_attr_string(f.file.get(), "format", "format") == kCheckpointFormat;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+Checkpoint load_checkpoint(const fs::path& file) {
+  silence_hdf5();
+  std::error_code ec;
+  HF_CHECK(fs::exists(file, ec), "checkpoint ", file.string(), ": no such file");
+  HF_CHECK(fs::is_regular_file(file, ec), "checkpoint ", file.string(), ": not a regular file");
+  const htri_t is_h5 = H5Fis_hdf5(file.c_str());
+  HF_CHECK(is_h5 > 0, "checkpoint ", file.string(), ": not an HDF5 file (garbage, or not a checkpoint)");
+  File f{file, H5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose)};
+  HF_CHECK(f.file.ok(), "checkpoint ", file.string(), ": HDF5 cannot open it (truncated or corrupt file)");
+  hid_t root = f.file.get();
+  if (H5Aexists(root, "format") <= 0 || f.read_attr_string(root, "format", "format") != kCheckpointFormat)
+    f.fail(std::string("an HDF5 file but not a headforge checkpoint (no root attribute format = \"") + kCheckpointFormat + "\")");
+  Checkpoint ck;
+  ck.format_version = f.read_attr_number<int64_t>(root, "format_version", "format_version", H5T_NATIVE_INT64, H5T_INTEGER);
+  if (ck.format_version < 1 || ck.format_version > kCheckpointFormatVersion)
+    f.fail("format version " + std::to_string(ck.format_version) + ", this build reads versions 1 to " +
+           std::to_string(kCheckpointFormatVersion));
+  ck.model_type = f.read_attr_string(root, "model_type", "model_type");
+  ck.git_revision = f.read_attr_string(root, "git_revision", "git_revision");
+  ck.step = f.read_attr_number<int64_t>(root, "step", "step", H5T_NATIVE_INT64, H5T_INTEGER);
+  ck.images_seen = f.read_attr_number<int64_t>(root, "images_seen", "images_seen", H5T_NATIVE_INT64, H5T_INTEGER);
+  ck.epoch = f.read_attr_number<int64_t>(root, "epoch", "epoch", H5T_NATIVE_INT64, H5T_INTEGER);
+  ck.elapsed_s = f.read_attr_number<double>(root, "elapsed_s", "elapsed_s", H5T_NATIVE_DOUBLE, H5T_FLOAT);
+  ck.config_yaml = f.read_string_dataset(root, "config");
+  ck.model = f.read_module(root, "model");
+  if (f.has(root, "ema")) ck.ema = f.read_module(root, "ema");
+  {
+    H5 g = f.open_group(root, "optimizers", "optimizers");
+    for (const auto& name : f.members(g.get(), "optimizers"))
+      ck.optimizers.emplace_back(name, f.read_saved(g.get(), name, "optimizers/" + name));
+  }
+  {
+    H5 g = f.open_group(root, "rng", "rng");
+    H5 type = rng_type();
+    for (const auto& name : f.members(g.get(), "rng")) {
+      H5 ds(H5Dopen2(g.get(), name.c_str(), H5P_DEFAULT), H5Dclose);
+      RngRecord rec{};
+      H5 ftype(ds.ok() ? H5Dget_type(ds.get()) : -1, H5Tclose);
+      if (!ds.ok() || !ftype.ok() || H5Tget_class(ftype.get()) != H5T_COMPOUND || H5Tget_nmembers(ftype.get()) != 4 ||
+          H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &rec) < 0)
+        f.fail("cannot read random stream 'rng/" + name + "' (expected a compound {state, inc, has_spare, spare})");
+      ck.rngs.emplace_back(name, Generator::State{rec.state, rec.inc, rec.has_spare != 0, rec.spare});
+    }
+  }
+  ck.data_cursor = f.read_saved(root, "data", "data");
+  return ck;
+}
+
+void restore_module(const fs::path& file, const std::string& what, const ModuleState& stored, Module& m,
+                    bool with_buffers) {
+  std::vector<std::string> problems;
+  auto compare = [&](const char* kind, const NamedTensors& own, const NamedTensors& given) {
+    std::map<std::string, const Tensor*> g;
+    for (const auto& [n, t] : given) g.emplace(n, &t);
+    std::set<std::string> known;
+    for (const auto& [n, t] : own) {
+      known.insert(n);
+      auto it = g.find(n);
+      if (it == g.end()) {
+        problems.push_back(std::string("missing ") + kind + " '" + n + "' (the model has " + t.describe() + ")");
+      } else if (it->second->shape() != t.shape()) {
+        problems.push_back(std::string(kind) + " '" + n + "' is " + it->second->describe() + " in the file, " +
+                           t.describe() + " in the model");
+      } else if (!is_floating(it->second->dtype()) && is_floating(t.dtype())) {
+        problems.push_back(std::string(kind) + " '" + n + "' is " + it->second->describe() + " in the file, " +
+                           t.describe() + " in the model");
+      }
+    }
+    for (const auto& [n, t] : given)
+      if (!known.count(n))
+        problems.push_back(std::string("unexpected ") + kind + " '" + n + "' (" + t.describe() + ", not in the model)");
+  };
+  compare("parameter", m.named_parameters(), stored.parameters);
+  if (with_buffers) compare("buffer", m.named_buffers(), stored.buffers);
+  if (!problems.empty()) {
+    std::ostringstream os;
+    os << "checkpoint " << file.string() << ": " << what << " does not match the model (" << problems.size()
+       << " problem(s)):";
+    for (const auto& p : problems) os << "\n  " << p;
+    throw Error(os.str());
+  }
+  if (with_buffers) {
+    m.load_state_dict(stored.state_dict(), true);
+  } else {
+    m.load_state_dict(stored.parameters, false);
+  }
+}
+
+void restore_optimizer(const fs::path& file, const Checkpoint& ck, const std::string& name, Optimizer& opt,
+                       const std::vector<std::string>& param_names) {
+  const SavedState* s = nullptr;
+  std::string have;
+  for (const auto& [n, st] : ck.optimizers) {
+    if (n == name) s = &st;
+    have += (have.empty() ? "" : ", ") + n;
+  }
+  HF_CHECK(s, "checkpoint ", file.string(), ": no optimiser state '", name, "' (it holds: ",
+           have.empty() ? "none" : have, ")");
+  try {
+    opt.load_state(*s);
+  } catch (const Error& e) {
+    std::string msg = e.what();
+    // "<index>.<slot>" keys name parameters by position: add their dotted names.
+    for (size_t i = param_names.size(); i-- > 0;) {
+      const std::string key = "'" + std::to_string(i) + ".";
+      for (size_t pos = msg.find(key); pos != std::string::npos; pos = msg.find(key, pos + 1)) {
+        size_t close = msg.find('\'', pos + key.size());
+        if (close == std::string::npos) break;
+        const std::string label = " (" + param_names[i] + ")";
+        msg.insert(close + 1, label);
+        pos = close + label.size();
+      }
+    }
+    HF_FAIL("checkpoint ", file.string(), ": optimiser '", name, "': ", msg);
+  }
+}
+
+Generator::State stored_rng(const fs::path& file, const Checkpoint& ck, const std::string& name) {
+  for (const auto& [n, s] : ck.rngs)
+    if (n == name) return s;
+  std::string have;
+  for (const auto& [n, s] : ck.rngs) have += (have.empty() ? "" : ", ") + n;
+  HF_FAIL("checkpoint ", file.string(), ": no random stream '", name, "' (it holds: ", have.empty() ? "none" : have, ")");
+}
+
+NamedTensors stored_tensors(const Checkpoint& ck) {
+  NamedTensors out;
+  auto add = [&](const std::string& prefix, const NamedTensors& ts) {
+    for (const auto& [n, t] : ts) out.emplace_back(prefix + n, t);
+  };
+  add("model/parameters/", ck.model.parameters);
+  add("model/buffers/", ck.model.buffers);
+  add("ema/parameters/", ck.ema.parameters);
+  add("ema/buffers/", ck.ema.buffers);
+  for (const auto& [name, s] : ck.optimizers) add("optimizers/" + name + "/tensors/", s.tensors);
+  add("data/tensors/", ck.data_cursor.tensors);
+  return out;
+}
+
+std::string tensors_sha256(const NamedTensors& tensors) {
+  std::vector<const std::pair<std::string, Tensor>*> order;
+  for (const auto& e : tensors) order.push_back(&e);
+  std::sort(order.begin(), order.end(), [](auto* a, auto* b) { return a->first < b->first; });
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  HF_CHECK(ctx && EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) == 1, "sha256: OpenSSL could not start a digest");
+  for (const auto* e : order) {
+    const Tensor& t = e->second;
+    Tensor c = (t.is_contiguous() && t.offset() == 0) ? t : t.contiguous_copy();
+    EVP_DigestUpdate(ctx, c.raw_data(), static_cast<size_t>(c.numel()) * dtype_size(c.dtype()));
+  }
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_DigestFinal_ex(ctx, md, &len);
+  EVP_MD_CTX_free(ctx);
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < len; ++i) {
+    out += hex[md[i] >> 4];
+    out += hex[md[i] & 15];
+  }
+  return out;
+}
+
+}  // namespace hf::io

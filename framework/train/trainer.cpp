@@ -1,0 +1,361 @@
+#include "framework/train/trainer.h"
+
+#include <algorithm>
+#include <csignal>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "framework/autograd/grad_mode.h"
+#include "framework/core/error.h"
+
+namespace hf::train {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+void on_stop_signal(int sig) {
+  // A second Ctrl-C means "now": the default action (the checkpoint in flight is a temp file, never lost).
+  if (g_stop_signal != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_stop_signal = sig;
+}
+
+// Installs the SIGINT/SIGTERM handlers for the loop and restores the previous ones after it.
+class SignalScope {
+ public:
+  explicit SignalScope(bool on) : on_(on) {
+    g_stop_signal = 0;
+    if (!on_) return;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalScope() {
+    if (!on_) return;
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  bool on_;
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long long t = static_cast<long long>(s + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
+}
+
+std::string format_losses(const std::vector<std::pair<std::string, double>>& losses) {
+  std::ostringstream os;
+  os.precision(6);
+  for (const auto& [n, v] : losses) os << "  " << n << " " << v;
+  return os.str();
+}
+
+}  // namespace
+
+void Trainer::request_stop() { g_stop_signal = SIGINT; }
+
+Trainer::Trainer(TrainerOptions options) : opt_(std::move(options)), started_(std::chrono::steady_clock::now()) {
+  HF_CHECK(opt_.steps >= 1, "train: train.steps must be at least 1, got ", opt_.steps);
+  HF_CHECK(opt_.checkpoint_every >= 0, "train: train.checkpoint_every must be >= 0, got ", opt_.checkpoint_every);
+  HF_CHECK(opt_.keep_last >= 0, "train: train.keep_last must be >= 0, got ", opt_.keep_last);
+  HF_CHECK(opt_.tick_every >= 1, "train: the tick interval must be at least 1, got ", opt_.tick_every);
+  HF_CHECK(opt_.resume.empty() || opt_.init.empty(), "train: --resume and --init exclude each other (--init starts a new "
+           "run from another run's weights; --resume continues this one)");
+  log_.configure(opt_.log_level, opt_.quiet);
+}
+
+double Trainer::elapsed() const {
+  return elapsed_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+}
+
+std::string Trainer::last_checkpoint_note() const {
+  return last_checkpoint_.empty() ? std::string("no checkpoint was written") :
+                                    "the last good checkpoint is " + last_checkpoint_.string();
+}
+
+void Trainer::open_run() {
+  fs::path resume_dir;
+  if (!opt_.resume.empty() && opt_.resume != "auto" && opt_.out.empty() && opt_.config_dir.empty()) {
+    // --resume PATH continues the run that holds PATH (<run>/checkpoints/<file>) when it is one.
+    const fs::path p = fs::absolute(opt_.resume);
+    if (p.parent_path().filename() == "checkpoints") resume_dir = p.parent_path().parent_path();
+  }
+  const fs::path root = !resume_dir.empty()
+                            ? resume_dir
+                            : choose_run_dir(opt_.out, opt_.config_dir, opt_.stage, opt_.name, opt_.runs_root,
+                                             opt_.resume == "auto");
+  dir_ = RunDir(root);
+  std::error_code ec;
+  fs::create_directories(dir_.checkpoints(), ec);
+  HF_CHECK(!ec, "train: cannot create the run directory ", dir_.checkpoints().string(), " (", ec.message(), ")");
+  log_.open_file(dir_.log());
+}
+
+std::vector<std::string> Trainer::optimizer_param_names(const Optimizer& opt) const {
+  std::map<const TensorImpl*, std::string> names;
+  for (const auto& [n, t] : const_cast<Trainer*>(this)->model().named_parameters()) names[t.impl_ptr()] = n;
+  std::vector<std::string> out;
+  for (const auto& p : opt.params()) {
+    auto it = names.find(p.impl_ptr());
+    out.push_back(it == names.end() ? std::string("?") : it->second);
+  }
+  return out;
+}
+
+bool Trainer::restore_from(const fs::path& file) {
+  io::Checkpoint ck = io::load_checkpoint(file);
+  io::restore_module(file, "model", ck.model, model());
+  if (Module* ema = ema_model()) {
+    HF_CHECK(!ck.ema.empty(), "checkpoint ", file.string(), ": holds no EMA weights, which this stage keeps");
+    io::restore_module(file, "ema", ck.ema, *ema);
+  }
+  for (auto& [name, o] : optimizers()) io::restore_optimizer(file, ck, name, *o, optimizer_param_names(*o));
+  for (auto& [name, g] : generators()) g->set_state(io::stored_rng(file, ck, name));
+  try {
+    restore_data_cursor(ck.data_cursor);
+  } catch (const Error& e) {
+    HF_FAIL("checkpoint ", file.string(), ": ", e.what());
+  }
+  step_ = ck.step;
+  images_ = ck.images_seen;
+  elapsed_before_ = ck.elapsed_s;
+  last_checkpoint_ = file;
+  last_checkpoint_step_ = ck.step;
+  if (ck.config_yaml != opt_.config_yaml)
+    log_.warn("the config differs from the one " + file.string() + " was written with; continuing with the new one");
+  if (step_ >= opt_.steps) return false;
+  log_.info(opt_.stage + ": resuming " + dir_.root().string() + " from " + file.string() + " at step " +
+            std::to_string(step_) + " of " + std::to_string(opt_.steps));
+  return true;
+}
+
+void Trainer::init_from(const fs::path& file) {
+  io::Checkpoint ck = io::load_checkpoint(file);
+  io::restore_module(file, "model (--init)", ck.model, model());
+  if (Module* ema = ema_model()) {
+    if (!ck.ema.empty())
+      io::restore_module(file, "ema (--init)", ck.ema, *ema);
+    else
+      ema->load_state_dict(model().state_dict());
+  }
+  log_.info(opt_.stage + ": new run " + dir_.root().string() + " initialised from the weights of " + file.string() +
+            " (step " + std::to_string(ck.step) + " there; fresh optimiser, step 0 here)");
+}
+
+void Trainer::trim_stats(int64_t max_step) const {
+  std::ifstream is(dir_.stats());
+  if (!is) return;
+  std::string line, kept;
+  bool dropped = false;
+  while (std::getline(is, line)) {
+    nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (!j.is_discarded() && j.is_object() && j.contains("step") && j["step"].is_number_integer() &&
+        j["step"].get<int64_t>() <= max_step) {
+      kept += line + "\n";
+    } else {
+      dropped = true;
+    }
+  }
+  is.close();
+  // Ticks past the checkpoint (or a line cut by a kill) belong to the lost part of the run.
+  if (dropped) write_file_atomic(dir_.stats(), kept);
+}
+
+void Trainer::append_stats(const std::vector<std::pair<std::string, double>>& losses, double images_per_s) {
+  nlohmann::json j;
+  j["step"] = step_;
+  j["images_seen"] = images_;
+  j["epoch"] = epoch();
+  nlohmann::json l = nlohmann::json::object();
+  for (const auto& [n, v] : losses) l[n] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  j["losses"] = l;
+  j["images_per_s"] = images_per_s;
+  j["time_s"] = elapsed();
+  j["timestamp"] = static_cast<int64_t>(std::time(nullptr));
+  std::FILE* f = std::fopen(dir_.stats().c_str(), "a");
+  HF_CHECK(f, "train: cannot append to ", dir_.stats().string());
+  const std::string s = j.dump() + "\n";
+  std::fwrite(s.data(), 1, s.size(), f);
+  std::fclose(f);
+}
+
+io::Checkpoint Trainer::capture() const {
+  Trainer& self = const_cast<Trainer&>(*this);
+  io::Checkpoint ck;
+  ck.model_type = opt_.model_type;
+  ck.config_yaml = opt_.config_yaml;
+  ck.git_revision = git_revision();
+  ck.step = step_;
+  ck.images_seen = images_;
+  ck.epoch = epoch();
+  ck.elapsed_s = elapsed();
+  ck.model = io::module_state(self.model());
+  if (Module* ema = self.ema_model()) ck.ema = io::module_state(*ema);
+  for (auto& [name, o] : self.optimizers()) ck.optimizers.emplace_back(name, o->state());
+  for (auto& [name, g] : self.generators()) ck.rngs.emplace_back(name, g->state());
+  ck.data_cursor = data_cursor();
+  return ck;
+}
+
+fs::path Trainer::write_checkpoint() {
+  const fs::path file = dir_.checkpoint(step_);
+  io::save_checkpoint(file, capture());
+  dir_.update_latest(file);
+  for (const auto& p : dir_.prune(opt_.keep_last)) log_.debug("removed " + p.string());
+  last_checkpoint_ = file;
+  last_checkpoint_step_ = step_;
+  log_.debug("checkpoint " + file.string());
+  return file;
+}
+
+void Trainer::check_loss(const std::string& name, const Tensor& loss) const {
+  HF_CHECK(loss.defined() && loss.numel() == 1, opt_.stage, ": step ", step_ + 1, ": loss '", name,
+           "' should be one value, got ", loss.defined() ? loss.describe() : std::string("undefined"));
+  const double v = loss.item();
+  HF_CHECK(std::isfinite(v), opt_.stage, ": step ", step_ + 1, ": loss '", name, "' is ", v);
+}
+
+void Trainer::check_gradients(const Module& m) const {
+  for (const auto& [name, p] : m.named_parameters()) {
+    Tensor g = p.grad();
+    if (!g.defined()) continue;
+    Tensor c = g.is_contiguous() ? g : g.contiguous_copy();
+    dispatch_float(c.dtype(), "check_gradients", [&]<typename T>() {
+      const T* d = c.data<T>();
+      const int64_t n = c.numel();
+      for (int64_t i = 0; i < n; ++i)
+        if (!std::isfinite(d[i]))
+          HF_FAIL(opt_.stage, ": step ", step_ + 1, ": gradient of parameter '", name, "' ", c.describe(), " holds ",
+                  static_cast<double>(d[i]), " at element ", i);
+    });
+  }
+}
+
+RunOutcome Trainer::run() {
+  open_run();
+  bool resumed = false;
+  if (opt_.resume == "auto") {
+    const int stale = dir_.remove_stale_temps();
+    if (stale > 0) log_.info(opt_.stage + ": removed " + std::to_string(stale) + " unfinished checkpoint temp file(s)");
+    auto all = dir_.list_checkpoints();
+    // The newest checkpoint that loads; an unreadable one (a disk fault) falls back to the one before.
+    for (auto it = all.rbegin(); it != all.rend(); ++it) {
+      try {
+        if (!restore_from(it->second)) {
+          log_.info(opt_.stage + ": run " + dir_.root().string() + " already finished at step " +
+                    std::to_string(step_) + " (train.steps = " + std::to_string(opt_.steps) + "); nothing to do");
+          return RunOutcome::already_finished;
+        }
+        resumed = true;
+        break;
+      } catch (const Error& e) {
+        if (std::next(it) == all.rend()) throw;
+        log_.warn(std::string(e.what()) + "; trying the checkpoint before it");
+      }
+    }
+    if (!resumed) log_.info(opt_.stage + ": no checkpoint in " + dir_.root().string() + "; starting a new run");
+  } else if (!opt_.resume.empty()) {
+    if (!restore_from(opt_.resume)) {
+      log_.info(opt_.stage + ": " + opt_.resume + " is at step " + std::to_string(step_) + ", train.steps is " +
+                std::to_string(opt_.steps) + ": the run already finished; nothing to do");
+      return RunOutcome::already_finished;
+    }
+    resumed = true;
+  } else {
+    auto existing = dir_.list_checkpoints();
+    HF_CHECK(existing.empty(), "train: run directory ", dir_.root().string(), " already holds checkpoints (newest ",
+             existing.empty() ? std::string() : existing.back().second.filename().string(),
+             "): continue it with --resume auto, or choose another --out");
+    if (!opt_.init.empty()) init_from(opt_.init);
+  }
+  if (resumed) {
+    trim_stats(step_);
+  } else {
+    std::error_code ec;
+    fs::remove(dir_.stats(), ec);
+    log_.info(opt_.stage + ": run " + dir_.root().string() + ", " + std::to_string(opt_.steps) + " steps");
+  }
+  write_file_atomic(dir_.config(), "# headforge " + opt_.stage + " run\n# git revision: " + git_revision() + "\n" +
+                                       opt_.config_yaml + (opt_.config_yaml.empty() || opt_.config_yaml.back() == '\n' ? "" : "\n"));
+
+  SignalScope signals(opt_.handle_signals);
+  started_ = std::chrono::steady_clock::now();
+  const int64_t first_step = step_;
+  auto tick_start = std::chrono::steady_clock::now();
+  int64_t tick_images = 0, tick_steps = 0;
+  std::vector<std::pair<std::string, double>> tick_sum;
+  while (step_ < opt_.steps && g_stop_signal == 0) {
+    StepResult r;
+    try {
+      r = train_step();
+    } catch (const Error& e) {
+      log_.end_status();
+      const std::string msg = std::string(e.what()) + "; stopping (" + last_checkpoint_note() + ")";
+      log_.file_only(LogLevel::error, msg);  // stderr gets it from whoever catches the throw
+      log_.close_file();
+      throw Error(msg);
+    }
+    ++step_;
+    images_ += r.images;
+    tick_images += r.images;
+    ++tick_steps;
+    // Sums per loss name over the tick, in first-seen order.
+    for (const auto& [n, v] : r.losses) {
+      auto it = std::find_if(tick_sum.begin(), tick_sum.end(), [&](auto& e) { return e.first == n; });
+      if (it == tick_sum.end()) tick_sum.emplace_back(n, v);
+      else it->second += v;
+    }
+    if (step_ % opt_.tick_every == 0 || step_ == opt_.steps) {
+      const auto now = std::chrono::steady_clock::now();
+      const double dt = std::chrono::duration<double>(now - tick_start).count();
+      const double ips = dt > 0 ? static_cast<double>(tick_images) / dt : 0.0;
+      for (auto& [n, v] : tick_sum) v /= static_cast<double>(tick_steps);
+      append_stats(tick_sum, ips);
+      const double per_step = std::chrono::duration<double>(now - started_).count() /
+                              static_cast<double>(step_ - first_step);
+      char head[96];
+      std::snprintf(head, sizeof head, "%s step %lld/%lld", opt_.stage.c_str(), static_cast<long long>(step_),
+                    static_cast<long long>(opt_.steps));
+      char rate[64];
+      std::snprintf(rate, sizeof rate, "  %.1f img/s", ips);
+      log_.status(head + format_losses(tick_sum) + rate + "  ETA " +
+                  format_duration(per_step * static_cast<double>(opt_.steps - step_)));
+      tick_start = now;
+      tick_images = tick_steps = 0;
+      tick_sum.clear();
+    }
+    if (opt_.checkpoint_every > 0 && step_ % opt_.checkpoint_every == 0) write_checkpoint();
+  }
+  log_.end_status();
+  // A final checkpoint whatever checkpoint_every is (unless this very step was just saved).
+  if (last_checkpoint_step_ != step_ || last_checkpoint_ != dir_.checkpoint(step_)) write_checkpoint();
+  if (g_stop_signal != 0 && step_ < opt_.steps) {
+    log_.warn(opt_.stage + ": stopped by signal " + std::to_string(static_cast<int>(g_stop_signal)) + " at step " +
+              std::to_string(step_) + "; checkpoint " + last_checkpoint_.string() + "; continue with --resume auto");
+    return RunOutcome::interrupted;
+  }
+  log_.info(opt_.stage + ": finished at step " + std::to_string(step_) + "; checkpoint " + last_checkpoint_.string());
+  return RunOutcome::finished;
+}
+
+}  // namespace hf::train
