@@ -8,7 +8,10 @@
 #include "experiments/cli/verbs.h"
 #include "experiments/stages/stages.h"
 #include "framework/core/error.h"
+#include "framework/io/checkpoint/checkpoint.h"
+#include "framework/io/checkpoint/describe.h"
 #include "framework/io/config/training.h"
+#include "framework/train/run_summary.h"
 
 namespace hf::cli {
 
@@ -21,11 +24,14 @@ struct InfoOptions {
   bool json = false;
 };
 
-enum class PathKind { Config, Unknown };
+enum class PathKind { Config, Checkpoint, Run, Unknown };
 
 PathKind classify(const fs::path& p) {
   const std::string ext = p.extension().string();
   if (fs::is_regular_file(p) && (ext == ".yaml" || ext == ".yml")) return PathKind::Config;
+  // A .h5 file is a checkpoint unless its root says otherwise (a dataset, when those land).
+  if (fs::is_regular_file(p) && (ext == ".h5" || io::is_checkpoint_file(p))) return PathKind::Checkpoint;
+  if (train::is_run_dir(p)) return PathKind::Run;
   return PathKind::Unknown;
 }
 
@@ -67,22 +73,45 @@ void info_config(const fs::path& p, bool json) {
   }
 }
 
+// A checkpoint: counters, model type, every stored tensor (name -> shape), params_sha256. A truncated or
+// foreign file fails naming it.
+void info_checkpoint(const fs::path& p, bool json) {
+  const nlohmann::json d = io::describe_checkpoint(p);
+  if (json) {
+    std::cout << d.dump(2) << "\n";
+  } else {
+    std::cout << io::format_checkpoint_description(d);
+  }
+}
+
+// A run directory: a summary of its stats.jsonl and its checkpoints.
+void info_run(const fs::path& p, bool json) {
+  const nlohmann::json d = train::describe_run(p);
+  if (json) {
+    std::cout << d.dump(2) << "\n";
+  } else {
+    std::cout << train::format_run_description(d);
+  }
+}
+
 void describe(const InfoOptions& o) {
   const fs::path p = o.path;
   std::error_code ec;
   HF_CHECK(fs::exists(p, ec), "info: '", o.path, "' not found");
   switch (classify(p)) {
     case PathKind::Config: return info_config(p, o.json);
+    case PathKind::Checkpoint: return info_checkpoint(p, o.json);
+    case PathKind::Run: return info_run(p, o.json);
     case PathKind::Unknown: break;
   }
-  HF_FAIL("info: cannot tell what '", o.path, "' is (expected a config file, .yaml)");
+  HF_FAIL("info: cannot tell what '", o.path, "' is (expected a config file .yaml, a checkpoint .h5 or a run directory)");
 }
 
 }  // namespace
 
 void register_info(CLI::App& app) {
   auto o = std::make_shared<InfoOptions>();
-  CLI::App* sub = app.add_subcommand("info", "Describe a config (and, as they land, a checkpoint, dataset or run)");
+  CLI::App* sub = app.add_subcommand("info", "Describe a config, a checkpoint or a run directory (and, as they land, a dataset)");
   sub->add_option("path", o->path, "The file or directory to describe")->required();
   sub->add_flag("--json", o->json, "Print JSON on stdout instead of text");
   sub->callback([o] { describe(*o); });

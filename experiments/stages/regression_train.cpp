@@ -1,0 +1,75 @@
+#include "experiments/stages/regression_train.h"
+
+#include <cmath>
+
+#include "framework/core/error.h"
+#include "framework/ops/activation.h"
+#include "framework/ops/arith.h"
+#include "framework/ops/index.h"
+#include "framework/ops/reduce.h"
+
+namespace hf::stages {
+
+void regression_data(Tensor& x, Tensor& y) {
+  // The demo's stream: the data never depends on run.seed.
+  Generator gen(20240601, 7);
+  x = Tensor::empty({kRegressionPoints, 2});
+  y = Tensor::empty({kRegressionPoints, 1});
+  float* xp = x.data<float>();
+  float* yp = y.data<float>();
+  for (int64_t i = 0; i < kRegressionPoints; ++i) {
+    const double a = 2.0 * gen.uniform() - 1.0, b = 2.0 * gen.uniform() - 1.0;
+    xp[2 * i] = static_cast<float>(a);
+    xp[2 * i + 1] = static_cast<float>(b);
+    yp[i] = static_cast<float>(std::sin(3.0 * a) * std::cos(2.0 * b));
+  }
+}
+
+namespace {
+
+Activation activation_of(const std::string& name) {
+  if (name == "tanh") return &hf::tanh;
+  if (name == "relu") return &hf::relu;
+  HF_FAIL("regression: model.activation '", name, "' is not tanh or relu");
+}
+
+uint64_t seed_of(const Config& cfg) { return static_cast<uint64_t>(cfg.get_int("run.seed")); }
+
+}  // namespace
+
+RegressionTrainer::RegressionTrainer(const Config& cfg, train::TrainerOptions options)
+    : Trainer(std::move(options)),
+      batch_(cfg.get_int("train.batch")),
+      init_(seed_of(cfg), 1),
+      sampler_(kRegressionPoints, seed_of(cfg), 11) {
+  const std::vector<int64_t> sizes = cfg.get_list<int64_t>("model.sizes");
+  HF_CHECK(sizes.size() >= 2 && sizes.front() == 2 && sizes.back() == 1, "regression: model.sizes must run from 2 "
+           "inputs to 1 output (the data is y = f(x0, x1)), got [", [&] {
+             std::string s;
+             for (size_t i = 0; i < sizes.size(); ++i) s += (i ? ", " : "") + std::to_string(sizes[i]);
+             return s;
+           }(), "]");
+  mlp_ = std::make_shared<MLP>(sizes, activation_of(cfg.get_string("model.activation")), init_);
+  AdamOptions a;
+  a.lr = cfg.get_double("optim.lr");
+  a.beta1 = cfg.get_double("optim.beta1");
+  a.beta2 = cfg.get_double("optim.beta2");
+  a.eps = cfg.get_double("optim.eps");
+  a.weight_decay = cfg.get_double("optim.weight_decay");
+  adam_ = std::make_unique<Adam>(mlp_->parameters(), a);
+  regression_data(x_, y_);
+}
+
+train::StepResult RegressionTrainer::train_step() {
+  const Tensor index = Tensor::from_vector<int64_t>(sampler_.next(batch_), {batch_});
+  const Tensor d = mlp_->forward(index_select(x_, 0, index)) - index_select(y_, 0, index);
+  const Tensor loss = mean(d * d);
+  adam_->zero_grad();
+  check_loss("mse", loss);
+  loss.backward();
+  check_gradients(*mlp_);
+  adam_->step();
+  return {{{"mse", loss.item()}}, batch_};
+}
+
+}  // namespace hf::stages
