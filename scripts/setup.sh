@@ -30,7 +30,9 @@ packages=(
   libopenmesh-dev      # framework/io/mesh: OBJ/PLY reading with per-halfedge UVs
   libdnnl-dev          # oneDNN: the fast convolution kernels (ops/conv_onednn.cpp)
   libyaml-cpp-dev      # framework/io/config: YAML configs
-  nlohmann-json3-dev   # the CLI's --json output
+  nlohmann-json3-dev   # the CLI's --json output, stats.jsonl
+  libhdf5-dev          # checkpoints (HDF5 C API)
+  libssl-dev           # SHA-256 of checkpoint parameters (libcrypto)
 )
 
 missing=()
