@@ -1,0 +1,343 @@
+#!/usr/bin/python3
+"""PyTorch parity fixtures for the engine's image ops (tests/ops/torch_parity_test.cpp reads them).
+
+Run with Debian's interpreter, which has python3-torch 1.13:  /usr/bin/python3 scripts/make_torch_fixtures.py
+It rewrites every file under tests/fixtures/ deterministically (fixed seeds; the tests never import torch).
+
+Each case is one file tests/fixtures/<case>.hfx holding named tensors:
+  - inputs (x, w, b, filter, running stats...) and a random upstream gradient gy, drawn in float32;
+  - the reference results, computed by torch in float64 from those same float32 values and stored as float64:
+    y (forward), gx (input gradient), gw / gb (weight / bias gradients, where the op has them), and
+    running_mean_out / running_var_out for the norms that update their running statistics;
+  - the op's parameters as int64 or float64 tensors (stride, padding, groups, eps...), so a test reads the
+    configuration from the file rather than repeating it.
+Computing the reference in float64 means a float32 implementation is compared against the exact answer (to
+float64 rounding), so the tolerance measures only its own rounding; a float64 run must match to ~1e-12.
+
+Binary format (all integers little-endian):
+  file    := magic count tensor{count}
+  magic   := the 8 bytes b"HFFIXT01"
+  count   := uint32, the number of tensors
+  tensor  := name_len:uint16  name:utf-8[name_len]  dtype:uint8  ndim:uint8  dims:int64[ndim]  data
+  dtype   := 0 float32 | 1 float64 | 2 int64
+  data    := prod(dims) elements of dtype, little-endian, row-major (C order); a 0-d tensor holds one element
+Nothing follows the last tensor.
+"""
+
+import os
+import struct
+import sys
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+MAGIC = b"HFFIXT01"
+DTYPES = {np.dtype("float32"): 0, np.dtype("float64"): 1, np.dtype("int64"): 2}
+OUT_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "fixtures")
+
+
+def write_fixture(name, tensors):
+    path = os.path.join(OUT_DIR, name + ".hfx")
+    with open(path, "wb") as f:
+        f.write(MAGIC)
+        f.write(struct.pack("<I", len(tensors)))
+        for key, value in tensors.items():
+            a = value.detach().cpu().numpy() if isinstance(value, torch.Tensor) else np.asarray(value)
+            if a.dtype not in DTYPES:
+                raise ValueError(f"{name}/{key}: unsupported dtype {a.dtype}")
+            a = np.ascontiguousarray(a)
+            kb = key.encode("utf-8")
+            f.write(struct.pack("<H", len(kb)))
+            f.write(kb)
+            f.write(struct.pack("<BB", DTYPES[a.dtype], a.ndim))
+            f.write(struct.pack(f"<{a.ndim}q", *a.shape))
+            f.write(a.astype(a.dtype.newbyteorder("<"), copy=False).tobytes())
+    return path
+
+
+def ints(*v):
+    return np.array(v, dtype=np.int64)
+
+
+def f64(*v):
+    return np.array(v, dtype=np.float64)
+
+
+class Case:
+    """Inputs drawn in float32 with a per-case seed; results computed in float64."""
+
+    def __init__(self, seed):
+        self.gen = torch.Generator().manual_seed(seed)
+
+    def randn(self, *shape, scale=1.0):
+        return (torch.randn(*shape, generator=self.gen) * scale).float()
+
+    def rand(self, *shape, lo=0.0, hi=1.0):
+        return (lo + (hi - lo) * torch.rand(*shape, generator=self.gen)).float()
+
+
+def run(fn, diff, extra=None):
+    """fn(*float64 tensors) -> y; diff: {name: float32 tensor}, all differentiated. Returns y, grads, gy."""
+    leaves = {k: v.double().requires_grad_(True) for k, v in diff.items()}
+    y = fn(**leaves, **(extra or {}))
+    return y, leaves
+
+
+def finish(case, y, leaves, grad_names):
+    gy = case.randn(*y.shape)
+    grads = torch.autograd.grad(y, [leaves[k] for k in grad_names], gy.double())
+    out = {"gy": gy, "y": y.detach()}
+    for k, g in zip(grad_names, grads):
+        out["g" + k] = g
+    return out
+
+
+# --- convolution -------------------------------------------------------------------------------------------------
+
+def conv2d_case(name, seed, n, cin, h, w_, cout, kh, kw, stride, padding, dilation, groups, bias):
+    c = Case(seed)
+    x = c.randn(n, cin, h, w_)
+    w = c.randn(cout, cin // groups, kh, kw, scale=0.5)
+    diff = {"x": x, "w": w}
+    if bias:
+        diff["b"] = c.randn(cout)
+    y, leaves = run(lambda x, w, b=None: F.conv2d(x, w, b, stride, padding, dilation, groups), diff)
+    data = {**diff, **finish(c, y, leaves, list(diff))}
+    data.update(stride=ints(*stride), padding=ints(*padding), dilation=ints(*dilation), groups=ints(groups))
+    write_fixture(name, data)
+
+
+def conv_transpose2d_case(name, seed, n, cin, h, w_, cout_per_group, kh, kw, stride, padding, output_padding,
+                          groups, dilation, bias):
+    c = Case(seed)
+    x = c.randn(n, cin, h, w_)
+    w = c.randn(cin, cout_per_group, kh, kw, scale=0.5)
+    diff = {"x": x, "w": w}
+    if bias:
+        diff["b"] = c.randn(cout_per_group * groups)
+    y, leaves = run(lambda x, w, b=None: F.conv_transpose2d(x, w, b, stride, padding, output_padding, groups,
+                                                            dilation), diff)
+    data = {**diff, **finish(c, y, leaves, list(diff))}
+    data.update(stride=ints(*stride), padding=ints(*padding), output_padding=ints(*output_padding),
+                groups=ints(groups), dilation=ints(*dilation))
+    write_fixture(name, data)
+
+
+# --- pooling -----------------------------------------------------------------------------------------------------
+
+def avg_pool_case(name, seed, shape, kernel, stride, padding, count_include_pad):
+    c = Case(seed)
+    x = c.randn(*shape)
+    y, leaves = run(lambda x: F.avg_pool2d(x, kernel, stride, padding, ceil_mode=False,
+                                           count_include_pad=count_include_pad), {"x": x})
+    data = {"x": x, **finish(c, y, leaves, ["x"])}
+    data.update(kernel=ints(*kernel), stride=ints(*stride), padding=ints(*padding),
+                count_include_pad=ints(int(count_include_pad)), ceil_mode=ints(0))
+    write_fixture(name, data)
+
+
+def max_pool_case(name, seed, shape, kernel, stride, padding):
+    c = Case(seed)
+    x = c.randn(*shape)
+    y, leaves = run(lambda x: F.max_pool2d(x, kernel, stride, padding), {"x": x})
+    data = {"x": x, **finish(c, y, leaves, ["x"])}
+    data.update(kernel=ints(*kernel), stride=ints(*stride), padding=ints(*padding))
+    write_fixture(name, data)
+
+
+# --- FIR resampling (StyleGAN2-ADA's reference implementation, torch_utils/ops/upfirdn2d.py) ------------------------
+
+def upfirdn2d_ref(x, f, up=1, down=1, padding=(0, 0, 0, 0), flip_filter=False, gain=1):
+    """_upfirdn2d_ref for a 2-D filter and equal x/y factors: zero-insertion upsampling, pad (or crop), depthwise
+    conv2d with the flipped (true convolution) filter times gain, then keep every down-th pixel."""
+    n, ch, ih, iw = x.shape
+    padx0, padx1, pady0, pady1 = padding
+    x = x.reshape([n, ch, ih, 1, iw, 1])
+    x = F.pad(x, [0, up - 1, 0, 0, 0, up - 1])
+    x = x.reshape([n, ch, ih * up, iw * up])
+    x = F.pad(x, [max(padx0, 0), max(padx1, 0), max(pady0, 0), max(pady1, 0)])
+    x = x[:, :, max(-pady0, 0): x.shape[2] - max(-pady1, 0), max(-padx0, 0): x.shape[3] - max(-padx1, 0)]
+    f = f * (gain ** (f.ndim / 2))
+    f = f.to(x.dtype)
+    if not flip_filter:
+        f = f.flip(list(range(f.ndim)))
+    f = f[np.newaxis, np.newaxis].repeat([ch, 1] + [1] * f.ndim)
+    x = F.conv2d(x, f, groups=ch)
+    return x[:, :, ::down, ::down]
+
+
+def upfirdn2d_case(name, seed, shape, filt, up, down, padding, flip_filter, gain):
+    c = Case(seed)
+    x = c.randn(*shape)
+    filt = filt.float()
+    y, leaves = run(lambda x: upfirdn2d_ref(x, filt.double(), up, down, padding, flip_filter, gain), {"x": x})
+    data = {"x": x, "filter": filt, **finish(c, y, leaves, ["x"])}
+    data.update(up=ints(up), down=ints(down), padding=ints(*padding), flip_filter=ints(int(flip_filter)),
+                gain=f64(gain))
+    write_fixture(name, data)
+
+
+def setup_filter_1331():
+    f1 = torch.tensor([1.0, 3.0, 3.0, 1.0], dtype=torch.float64)
+    f2 = torch.outer(f1, f1)
+    return f2 / f2.sum()
+
+
+# --- resizing and pixel shuffle ----------------------------------------------------------------------------------
+
+def resize_case(name, seed, shape, size, mode):
+    c = Case(seed)
+    x = c.randn(*shape)
+    kw = {"align_corners": False} if mode == "bilinear" else {}
+    y, leaves = run(lambda x: F.interpolate(x, size=size, mode=mode, **kw), {"x": x})
+    data = {"x": x, **finish(c, y, leaves, ["x"])}
+    data.update(size=ints(*size))
+    write_fixture(name, data)
+
+
+def shuffle_case(name, seed, shape, r, unshuffle):
+    c = Case(seed)
+    x = c.randn(*shape)
+    op = F.pixel_unshuffle if unshuffle else F.pixel_shuffle
+    y, leaves = run(lambda x: op(x, r), {"x": x})
+    data = {"x": x, **finish(c, y, leaves, ["x"])}
+    data.update(factor=ints(r))
+    write_fixture(name, data)
+
+
+# --- normalisation -----------------------------------------------------------------------------------------------
+
+def batch_norm_case(name, seed, shape, training, affine, track, momentum=0.1, eps=1e-5):
+    c = Case(seed)
+    ch = shape[1]
+    x = c.randn(*shape, scale=1.5) + 0.3
+    diff = {"x": x}
+    if affine:
+        diff["w"] = c.rand(ch, lo=0.5, hi=1.5)
+        diff["b"] = c.randn(ch)
+    stats = {}
+    if track:
+        stats = {"running_mean": c.randn(ch, scale=0.5), "running_var": c.rand(ch, lo=0.5, hi=2.0)}
+    rm = stats["running_mean"].double().clone() if track else None
+    rv = stats["running_var"].double().clone() if track else None
+    y, leaves = run(lambda x, w=None, b=None: F.batch_norm(x, rm, rv, w, b, training, momentum, eps), diff)
+    data = {**diff, **stats, **finish(c, y, leaves, list(diff))}
+    if track:
+        data.update(running_mean_out=rm, running_var_out=rv)
+    data.update(training=ints(int(training)), momentum=f64(momentum), eps=f64(eps))
+    write_fixture(name, data)
+
+
+def instance_norm_case(name, seed, shape, affine, track, momentum=0.1, eps=1e-5):
+    c = Case(seed)
+    ch = shape[1]
+    x = c.randn(*shape, scale=1.5) - 0.2
+    diff = {"x": x}
+    if affine:
+        diff["w"] = c.rand(ch, lo=0.5, hi=1.5)
+        diff["b"] = c.randn(ch)
+    stats = {}
+    if track:
+        stats = {"running_mean": c.randn(ch, scale=0.5), "running_var": c.rand(ch, lo=0.5, hi=2.0)}
+    rm = stats["running_mean"].double().clone() if track else None
+    rv = stats["running_var"].double().clone() if track else None
+    y, leaves = run(lambda x, w=None, b=None: F.instance_norm(x, rm, rv, w, b, True, momentum, eps), diff)
+    data = {**diff, **stats, **finish(c, y, leaves, list(diff))}
+    if track:
+        data.update(running_mean_out=rm, running_var_out=rv)
+    data.update(use_input_stats=ints(1), momentum=f64(momentum), eps=f64(eps))
+    write_fixture(name, data)
+
+
+def block_case(name, seed):
+    """conv2d 3x3 (padding 1, bias) -> instance_norm (no affine) -> leaky_relu(0.2) -> avg_pool2d 2x2."""
+    c = Case(seed)
+    x = c.randn(2, 3, 8, 8)
+    w = c.randn(4, 3, 3, 3, scale=0.4)
+    b = c.randn(4)
+
+    def block(x, w, b):
+        h = F.conv2d(x, w, b, 1, 1)
+        h = F.instance_norm(h, eps=1e-5)
+        h = F.leaky_relu(h, 0.2)
+        return F.avg_pool2d(h, 2)
+
+    diff = {"x": x, "w": w, "b": b}
+    y, leaves = run(block, diff)
+    data = {**diff, **finish(c, y, leaves, list(diff))}
+    data.update(negative_slope=f64(0.2), eps=f64(1e-5))
+    write_fixture(name, data)
+
+
+def main():
+    os.makedirs(OUT_DIR, exist_ok=True)
+    for old in os.listdir(OUT_DIR):
+        if old.endswith(".hfx"):
+            os.remove(os.path.join(OUT_DIR, old))
+    torch.set_num_threads(1)
+
+    # conv2d(name, seed, n, cin, h, w, cout, kh, kw, stride, padding, dilation, groups, bias)
+    conv2d_case("conv2d_basic", 101, 2, 3, 7, 7, 4, 3, 3, (1, 1), (1, 1), (1, 1), 1, True)
+    conv2d_case("conv2d_stride2", 102, 2, 3, 8, 8, 5, 3, 3, (2, 2), (1, 1), (1, 1), 1, True)
+    conv2d_case("conv2d_dilation", 103, 1, 2, 9, 9, 3, 3, 3, (1, 1), (2, 2), (2, 2), 1, False)
+    conv2d_case("conv2d_groups", 104, 2, 4, 6, 6, 6, 3, 3, (1, 1), (0, 0), (1, 1), 2, True)
+    conv2d_case("conv2d_depthwise", 105, 2, 4, 6, 6, 4, 3, 3, (1, 1), (1, 1), (1, 1), 4, True)
+    conv2d_case("conv2d_asymmetric", 106, 1, 3, 7, 6, 2, 3, 2, (2, 1), (1, 0), (1, 2), 1, True)
+    conv2d_case("conv2d_1x1", 107, 2, 8, 5, 5, 4, 1, 1, (1, 1), (0, 0), (1, 1), 1, True)
+    conv2d_case("conv2d_stem_stride2", 108, 1, 3, 9, 9, 8, 5, 5, (2, 2), (2, 2), (1, 1), 1, False)
+
+    # conv_transpose2d(name, seed, n, cin, h, w, cout/groups, kh, kw, stride, padding, output_padding, groups,
+    #                  dilation, bias)
+    conv_transpose2d_case("conv_transpose2d_stride2", 201, 2, 4, 5, 5, 3, 3, 3, (2, 2), (1, 1), (1, 1), 1, (1, 1),
+                          True)
+    conv_transpose2d_case("conv_transpose2d_groups", 202, 1, 4, 4, 4, 2, 3, 3, (2, 2), (0, 0), (0, 0), 2, (1, 1),
+                          True)
+    conv_transpose2d_case("conv_transpose2d_k4s2", 203, 1, 3, 4, 4, 2, 4, 4, (2, 2), (1, 1), (0, 0), 1, (1, 1),
+                          False)
+    conv_transpose2d_case("conv_transpose2d_asymmetric", 204, 1, 2, 4, 5, 3, 3, 2, (2, 1), (1, 0), (1, 0), 1,
+                          (1, 2), True)
+
+    avg_pool_case("avg_pool2d_k2", 301, (2, 3, 6, 6), (2, 2), (2, 2), (0, 0), True)
+    avg_pool_case("avg_pool2d_pad_include", 302, (1, 2, 7, 7), (3, 3), (2, 2), (1, 1), True)
+    avg_pool_case("avg_pool2d_pad_exclude", 303, (1, 2, 7, 7), (3, 3), (2, 2), (1, 1), False)
+    avg_pool_case("avg_pool2d_asymmetric", 304, (1, 2, 7, 8), (3, 2), (2, 1), (1, 0), False)
+    max_pool_case("max_pool2d_k2", 311, (2, 3, 6, 6), (2, 2), (2, 2), (0, 0))
+    max_pool_case("max_pool2d_pad", 312, (1, 2, 7, 7), (3, 3), (2, 2), (1, 1))
+
+    f1331 = setup_filter_1331()
+    # StyleGAN2-ADA upsample2d(up=2): padding (pad0, pad1) = ((4 - 2 + 1) // 2 + 1, (4 - 2) // 2), gain up^2.
+    upfirdn2d_case("upfirdn2d_up2", 401, (1, 3, 5, 5), f1331, 2, 1, (2, 1, 2, 1), False, 4.0)
+    # downsample2d(down=2): padding ((4 - 2 + 1) // 2, (4 - 2) // 2) = (1, 1), gain 1.
+    upfirdn2d_case("upfirdn2d_down2", 402, (1, 3, 8, 8), f1331, 1, 2, (1, 1, 1, 1), False, 1.0)
+    # Non-symmetric filters, so the flip convention and the x/y padding order are pinned down too.
+    g = Case(403)
+    asym = g.rand(3, 3, lo=0.1, hi=1.0).double()
+    upfirdn2d_case("upfirdn2d_asym_up2", 404, (1, 2, 4, 5), asym, 2, 1, (1, 2, 0, 1), False, 2.0)
+    asym2 = g.rand(3, 4, lo=0.1, hi=1.0).double()
+    upfirdn2d_case("upfirdn2d_asym_flip_down2", 405, (1, 2, 7, 8), asym2, 1, 2, (2, 1, 1, 2), True, 1.0)
+
+    resize_case("resize_bilinear_up", 501, (1, 2, 4, 5), (7, 9), "bilinear")
+    resize_case("resize_bilinear_down", 502, (1, 2, 8, 9), (5, 4), "bilinear")
+    resize_case("resize_nearest_up", 503, (1, 2, 4, 5), (7, 9), "nearest")
+    resize_case("resize_nearest_down", 504, (1, 2, 8, 9), (5, 4), "nearest")
+    shuffle_case("pixel_shuffle", 511, (2, 8, 3, 2), 2, False)
+    shuffle_case("pixel_unshuffle", 512, (2, 2, 6, 4), 2, True)
+
+    batch_norm_case("batch_norm_train_affine", 601, (4, 3, 3, 3), True, True, True)
+    batch_norm_case("batch_norm_train_plain", 602, (3, 2, 4, 4), True, False, False)
+    batch_norm_case("batch_norm_eval_affine", 603, (2, 3, 3, 4), False, True, True)
+    batch_norm_case("batch_norm_eval_plain", 604, (2, 3, 3, 4), False, False, True)
+    batch_norm_case("batch_norm_train_2d", 605, (6, 4), True, True, True, momentum=0.3, eps=1e-3)
+    instance_norm_case("instance_norm_affine", 701, (2, 3, 5, 5), True, True)
+    instance_norm_case("instance_norm_plain", 702, (2, 3, 4, 6), False, False)
+
+    block_case("block_conv_in_lrelu_pool", 801)
+
+    total = sum(os.path.getsize(os.path.join(OUT_DIR, p)) for p in os.listdir(OUT_DIR))
+    print(f"wrote {len(os.listdir(OUT_DIR))} fixtures, {total} bytes, to {os.path.normpath(OUT_DIR)}",
+          file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

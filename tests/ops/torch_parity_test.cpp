@@ -1,0 +1,213 @@
+// PyTorch parity: every image op against fixtures that scripts/make_torch_fixtures.py computed with torch 1.13 in
+// float64 from float32 inputs. Each case runs in float32 (tolerance ~1e-4, our rounding only) and in float64
+// (tolerance ~1e-10, the semantics exactly), comparing the forward output, the input gradient and the weight
+// gradients for the fixture's upstream gradient gy.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "framework/autograd/engine.h"
+#include "framework/autograd/grad_mode.h"
+#include "framework/ops/activation.h"
+#include "framework/ops/norm.h"
+#include "tests/support/fixtures.h"
+
+namespace hf {
+namespace {
+
+using test::Fixture;
+
+struct Tolerance {
+  double rtol, atol;
+};
+
+Tolerance tolerance(DType dtype) { return dtype == DType::f32 ? Tolerance{1e-4, 1e-4} : Tolerance{1e-10, 1e-10}; }
+
+// |got - want| <= atol + rtol * |want| everywhere; a failure reports the count, the worst element and its values.
+void expect_close(const std::string& what, const Tensor& got, const Tensor& want, Tolerance tol) {
+  ASSERT_TRUE(got.defined()) << what << ": no result";
+  ASSERT_EQ(got.shape(), want.shape()) << what << ": shape " << got.describe() << " vs torch " << want.describe();
+  const std::vector<double> g = got.to_double_vector(), w = want.to_double_vector();
+  size_t bad = 0, worst = 0;
+  double worst_excess = -1, max_abs = 0;
+  for (size_t i = 0; i < g.size(); ++i) {
+    const double err = std::abs(g[i] - w[i]);
+    max_abs = std::max(max_abs, err);
+    const double excess = err - (tol.atol + tol.rtol * std::abs(w[i]));
+    if (excess > 0 || std::isnan(g[i])) ++bad;
+    if (excess > worst_excess || std::isnan(g[i])) {
+      worst_excess = std::isnan(g[i]) ? INFINITY : excess;
+      worst = i;
+    }
+  }
+  EXPECT_EQ(bad, 0u) << what << ": " << bad << " of " << g.size() << " elements differ from torch; worst at flat index "
+                     << worst << ": ours " << g[worst] << ", torch " << w[worst] << " (max |diff| " << max_abs << ")";
+}
+
+// The tensors a case differentiates, by fixture name (x, w, b...); absent optional ones are undefined.
+class Inputs {
+ public:
+  Tensor operator[](const std::string& name) const {
+    auto it = t_.find(name);
+    return it == t_.end() ? Tensor() : it->second;
+  }
+  std::map<std::string, Tensor> t_;
+};
+
+using CaseFn = std::function<Tensor(const Inputs&)>;
+
+// Loads `diff` (those present) in `dtype` requiring grad, runs f, and compares y and every g<name> with the fixture.
+// `extra` names other tensors f reads (running stats...), loaded without grad; f may update them in place.
+Inputs expect_parity(const Fixture& fx, DType dtype, const std::vector<std::string>& diff, const CaseFn& f,
+                     const std::vector<std::string>& extra = {}) {
+  const std::string tag = fx.path().stem().string() + " (" + dtype_name(dtype) + ")";
+  Inputs in;
+  Tensors leaves;
+  std::vector<std::string> leaf_names;
+  for (const std::string& n : diff) {
+    if (!fx.has(n)) continue;
+    Tensor t = fx.get(n, dtype);
+    t.set_requires_grad(true);
+    in.t_[n] = t;
+    leaves.push_back(t);
+    leaf_names.push_back(n);
+  }
+  for (const std::string& n : extra)
+    if (fx.has(n)) in.t_[n] = fx.get(n, dtype);
+  const Tolerance tol = tolerance(dtype);
+  Tensor y = f(in);
+  expect_close(tag + " forward", y, fx.get("y"), tol);
+  Tensors grads = grad({y}, leaves, {fx.get("gy", dtype)});
+  for (size_t i = 0; i < leaves.size(); ++i)
+    expect_close(tag + " gradient of " + leaf_names[i], grads[i], fx.get("g" + leaf_names[i]), tol);
+  return in;
+}
+
+void for_each_dtype(const std::function<void(DType)>& f) {
+  for (DType t : {DType::f32, DType::f64}) f(t);
+}
+
+// --- the fixture reader ------------------------------------------------------------------------------------------
+
+template <typename F>
+void expect_error(F&& f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "expected an hf::Error";
+  } catch (const Error& e) {
+    for (const std::string& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << "'" << e.what() << "' lacks '" << p << "'";
+  }
+}
+
+std::filesystem::path write_temp(const std::string& name, const std::string& bytes) {
+  std::filesystem::path p = std::filesystem::temp_directory_path() / ("hf_fixture_" + name + ".hfx");
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p;
+}
+
+std::string le(uint64_t v, int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  return s;
+}
+
+// One float64 tensor `name` of shape [2] holding 1.5, -2.
+std::string one_tensor(const std::string& name, int n_values = 2) {
+  std::string s = le(name.size(), 2) + name + le(1, 1) + le(1, 1) + le(2, 8);
+  for (double v : {1.5, -2.0}) {
+    if (n_values-- <= 0) break;
+    uint64_t bits;
+    std::memcpy(&bits, &v, 8);
+    s += le(bits, 8);
+  }
+  return s;
+}
+
+TEST(TorchParityFixtures, ReaderParsesTheFormat) {
+  std::string bytes = std::string("HFFIXT01") + le(2, 4) + one_tensor("a") + le(3, 2) + "ids" + le(2, 1) + le(0, 1) +
+                      le(7, 8);
+  Fixture fx = Fixture::load(write_temp("ok", bytes));
+  EXPECT_EQ(fx.names(), (std::vector<std::string>{"a", "ids"}));
+  EXPECT_EQ(fx.get("a").describe(), "float64[2]");
+  EXPECT_EQ(fx.get("a").to_double_vector(), (std::vector<double>{1.5, -2.0}));
+  EXPECT_EQ(fx.get("a", DType::f32).dtype(), DType::f32);
+  EXPECT_EQ(fx.integer("ids"), 7);
+  // The committed fixtures load and hold what the tests expect.
+  Fixture conv = Fixture::named("conv2d_basic");
+  for (const char* n : {"x", "w", "b", "gy", "y", "gx", "gw", "gb", "stride", "padding", "dilation", "groups"})
+    EXPECT_TRUE(conv.has(n)) << n;
+}
+
+TEST(TorchParityFixtures, ReaderErrorsNameTheFileAndTensor) {
+  const std::string head = std::string("HFFIXT01") + le(1, 4);
+  expect_error([&] { Fixture::load(write_temp("magic", "NOTAFIXT" + le(0, 4))); }, {"hf_fixture_magic", "magic"});
+  expect_error([&] { Fixture::load(write_temp("trunc", head + one_tensor("xs", 1))); },
+               {"hf_fixture_trunc", "tensor 'xs'", "truncated"});
+  expect_error([&] { Fixture::load(write_temp("trail", head + one_tensor("a") + "zz")); },
+               {"hf_fixture_trail", "2 unexpected bytes"});
+  std::string bad_dtype = one_tensor("q");
+  bad_dtype[2 + 1] = 9;
+  expect_error([&] { Fixture::load(write_temp("dtype", head + bad_dtype)); }, {"hf_fixture_dtype", "tensor 'q'", "dtype"});
+  expect_error([&] { Fixture::load(write_temp("dup", std::string("HFFIXT01") + le(2, 4) + one_tensor("a") +
+                                                     one_tensor("a"))); },
+               {"tensor 'a'", "twice"});
+  Fixture fx = Fixture::load(write_temp("ok2", head + one_tensor("a")));
+  expect_error([&] { fx.get("missing"); }, {"hf_fixture_ok2", "no tensor 'missing'", "holds a"});
+  expect_error([&] { fx.ints("a"); }, {"tensor 'a'", "not int64"});
+  expect_error([&] { Fixture::load("/nonexistent/nothing.hfx"); }, {"/nonexistent/nothing.hfx", "cannot open"});
+}
+
+// --- normalisation -----------------------------------------------------------------------------------------------
+
+void batch_norm_parity(const std::string& name) {
+  Fixture fx = Fixture::named(name);
+  const bool training = fx.integer("training") != 0;
+  const double momentum = fx.number("momentum"), eps = fx.number("eps");
+  for_each_dtype([&](DType dtype) {
+    Inputs in = expect_parity(fx, dtype, {"x", "w", "b"}, [&](const Inputs& in) {
+      return batch_norm(in["x"], in["running_mean"], in["running_var"], in["w"], in["b"], training, momentum, eps);
+    }, {"running_mean", "running_var"});
+    if (fx.has("running_mean_out")) {
+      const std::string tag = name + " (" + dtype_name(dtype) + ")";
+      expect_close(tag + " running_mean", in["running_mean"], fx.get("running_mean_out"), tolerance(dtype));
+      expect_close(tag + " running_var", in["running_var"], fx.get("running_var_out"), tolerance(dtype));
+    }
+  });
+}
+
+TEST(TorchParityNorm, BatchNormTrainAffine) { batch_norm_parity("batch_norm_train_affine"); }
+TEST(TorchParityNorm, BatchNormTrainPlain) { batch_norm_parity("batch_norm_train_plain"); }
+TEST(TorchParityNorm, BatchNormEvalAffine) { batch_norm_parity("batch_norm_eval_affine"); }
+TEST(TorchParityNorm, BatchNormEvalPlain) { batch_norm_parity("batch_norm_eval_plain"); }
+TEST(TorchParityNorm, BatchNormTrain2d) { batch_norm_parity("batch_norm_train_2d"); }
+
+void instance_norm_parity(const std::string& name) {
+  Fixture fx = Fixture::named(name);
+  const double momentum = fx.number("momentum"), eps = fx.number("eps");
+  for_each_dtype([&](DType dtype) {
+    Inputs in = expect_parity(fx, dtype, {"x", "w", "b"}, [&](const Inputs& in) {
+      return instance_norm(in["x"], in["running_mean"], in["running_var"], in["w"], in["b"], true, momentum, eps);
+    }, {"running_mean", "running_var"});
+    if (fx.has("running_mean_out")) {
+      const std::string tag = name + " (" + dtype_name(dtype) + ")";
+      expect_close(tag + " running_mean", in["running_mean"], fx.get("running_mean_out"), tolerance(dtype));
+      expect_close(tag + " running_var", in["running_var"], fx.get("running_var_out"), tolerance(dtype));
+    }
+  });
+}
+
+TEST(TorchParityNorm, InstanceNormAffine) { instance_norm_parity("instance_norm_affine"); }
+TEST(TorchParityNorm, InstanceNormPlain) { instance_norm_parity("instance_norm_plain"); }
+
+}  // namespace
+}  // namespace hf
