@@ -24,77 +24,10 @@
 namespace hf {
 namespace {
 
+using test::expect_close;
+using test::expect_parity;
 using test::Fixture;
-
-struct Tolerance {
-  double rtol, atol;
-};
-
-Tolerance tolerance(DType dtype) { return dtype == DType::f32 ? Tolerance{1e-4, 1e-4} : Tolerance{1e-10, 1e-10}; }
-
-// |got - want| <= atol + rtol * |want| everywhere; a failure reports the count, the worst element and its values.
-void expect_close(const std::string& what, const Tensor& got, const Tensor& want, Tolerance tol) {
-  ASSERT_TRUE(got.defined()) << what << ": no result";
-  ASSERT_EQ(got.shape(), want.shape()) << what << ": shape " << got.describe() << " vs torch " << want.describe();
-  const std::vector<double> g = got.to_double_vector(), w = want.to_double_vector();
-  size_t bad = 0, worst = 0;
-  double worst_excess = -1, max_abs = 0;
-  for (size_t i = 0; i < g.size(); ++i) {
-    const double err = std::abs(g[i] - w[i]);
-    max_abs = std::max(max_abs, err);
-    const double excess = err - (tol.atol + tol.rtol * std::abs(w[i]));
-    if (excess > 0 || std::isnan(g[i])) ++bad;
-    if (excess > worst_excess || std::isnan(g[i])) {
-      worst_excess = std::isnan(g[i]) ? INFINITY : excess;
-      worst = i;
-    }
-  }
-  EXPECT_EQ(bad, 0u) << what << ": " << bad << " of " << g.size() << " elements differ from torch; worst at flat index "
-                     << worst << ": ours " << g[worst] << ", torch " << w[worst] << " (max |diff| " << max_abs << ")";
-}
-
-// The tensors a case differentiates, by fixture name (x, w, b...); absent optional ones are undefined.
-class Inputs {
- public:
-  Tensor operator[](const std::string& name) const {
-    auto it = t_.find(name);
-    return it == t_.end() ? Tensor() : it->second;
-  }
-  std::map<std::string, Tensor> t_;
-};
-
-using CaseFn = std::function<Tensor(const Inputs&)>;
-
-// Loads `diff` (those present) in `dtype` requiring grad, runs f, and compares y and every g<name> with the fixture.
-// `extra` names other tensors f reads (running stats...), loaded without grad; f may update them in place.
-Inputs expect_parity(const Fixture& fx, DType dtype, const std::vector<std::string>& diff, const CaseFn& f,
-                     const std::vector<std::string>& extra = {}) {
-  const std::string tag = fx.path().stem().string() + " (" + dtype_name(dtype) + ")";
-  Inputs in;
-  Tensors leaves;
-  std::vector<std::string> leaf_names;
-  for (const std::string& n : diff) {
-    if (!fx.has(n)) continue;
-    Tensor t = fx.get(n, dtype);
-    t.set_requires_grad(true);
-    in.t_[n] = t;
-    leaves.push_back(t);
-    leaf_names.push_back(n);
-  }
-  for (const std::string& n : extra)
-    if (fx.has(n)) in.t_[n] = fx.get(n, dtype);
-  const Tolerance tol = tolerance(dtype);
-  Tensor y = f(in);
-  expect_close(tag + " forward", y, fx.get("y"), tol);
-  Tensors grads = grad({y}, leaves, {fx.get("gy", dtype)});
-  for (size_t i = 0; i < leaves.size(); ++i)
-    expect_close(tag + " gradient of " + leaf_names[i], grads[i], fx.get("g" + leaf_names[i]), tol);
-  return in;
-}
-
-void for_each_dtype(const std::function<void(DType)>& f) {
-  for (DType t : {DType::f32, DType::f64}) f(t);
-}
+using test::ParityInputs;
 
 // --- the fixture reader ------------------------------------------------------------------------------------------
 
@@ -173,14 +106,15 @@ void batch_norm_parity(const std::string& name) {
   Fixture fx = Fixture::named(name);
   const bool training = fx.integer("training") != 0;
   const double momentum = fx.number("momentum"), eps = fx.number("eps");
-  for_each_dtype([&](DType dtype) {
-    Inputs in = expect_parity(fx, dtype, {"x", "w", "b"}, [&](const Inputs& in) {
+  test::for_each_float_dtype([&](DType dtype) {
+    ParityInputs in = expect_parity(fx, dtype, {"x", "w", "b"}, [&](const ParityInputs& in) {
       return batch_norm(in["x"], in["running_mean"], in["running_var"], in["w"], in["b"], training, momentum, eps);
     }, {"running_mean", "running_var"});
     if (fx.has("running_mean_out")) {
       const std::string tag = name + " (" + dtype_name(dtype) + ")";
-      expect_close(tag + " running_mean", in["running_mean"], fx.get("running_mean_out"), tolerance(dtype));
-      expect_close(tag + " running_var", in["running_var"], fx.get("running_var_out"), tolerance(dtype));
+      const test::Tolerance tol = test::parity_tolerance(dtype);
+      expect_close(tag + " running_mean", in["running_mean"], fx.get("running_mean_out"), tol);
+      expect_close(tag + " running_var", in["running_var"], fx.get("running_var_out"), tol);
     }
   });
 }
@@ -194,14 +128,15 @@ TEST(TorchParityNorm, BatchNormTrain2d) { batch_norm_parity("batch_norm_train_2d
 void instance_norm_parity(const std::string& name) {
   Fixture fx = Fixture::named(name);
   const double momentum = fx.number("momentum"), eps = fx.number("eps");
-  for_each_dtype([&](DType dtype) {
-    Inputs in = expect_parity(fx, dtype, {"x", "w", "b"}, [&](const Inputs& in) {
+  test::for_each_float_dtype([&](DType dtype) {
+    ParityInputs in = expect_parity(fx, dtype, {"x", "w", "b"}, [&](const ParityInputs& in) {
       return instance_norm(in["x"], in["running_mean"], in["running_var"], in["w"], in["b"], true, momentum, eps);
     }, {"running_mean", "running_var"});
     if (fx.has("running_mean_out")) {
       const std::string tag = name + " (" + dtype_name(dtype) + ")";
-      expect_close(tag + " running_mean", in["running_mean"], fx.get("running_mean_out"), tolerance(dtype));
-      expect_close(tag + " running_var", in["running_var"], fx.get("running_var_out"), tolerance(dtype));
+      const test::Tolerance tol = test::parity_tolerance(dtype);
+      expect_close(tag + " running_mean", in["running_mean"], fx.get("running_mean_out"), tol);
+      expect_close(tag + " running_var", in["running_var"], fx.get("running_var_out"), tol);
     }
   });
 }

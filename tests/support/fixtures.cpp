@@ -1,11 +1,16 @@
 #include "tests/support/fixtures.h"
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
 
+#include "framework/autograd/engine.h"
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
 #include "framework/ops/shape.h"
@@ -144,5 +149,57 @@ double Fixture::number(const std::string& name) const {
 }
 
 std::filesystem::path fixtures_dir() { return std::filesystem::path(HEADFORGE_SOURCE_ROOT) / "tests" / "fixtures"; }
+
+Tolerance parity_tolerance(DType dtype) { return dtype == DType::f32 ? Tolerance{1e-4, 1e-4} : Tolerance{1e-10, 1e-10}; }
+
+void expect_close(const std::string& what, const Tensor& got, const Tensor& want, Tolerance tol) {
+  ASSERT_TRUE(got.defined()) << what << ": no result";
+  ASSERT_EQ(got.shape(), want.shape()) << what << ": shape " << got.describe() << " vs torch " << want.describe();
+  const std::vector<double> g = got.to_double_vector(), w = want.to_double_vector();
+  size_t bad = 0, worst = 0;
+  double worst_excess = -INFINITY, max_abs = 0;
+  for (size_t i = 0; i < g.size(); ++i) {
+    const double err = std::abs(g[i] - w[i]);
+    const double excess = std::isnan(err) ? INFINITY : err - (tol.atol + tol.rtol * std::abs(w[i]));
+    max_abs = std::max(max_abs, std::isnan(err) ? INFINITY : err);
+    if (excess > 0) ++bad;
+    if (excess > worst_excess) {
+      worst_excess = excess;
+      worst = i;
+    }
+  }
+  EXPECT_EQ(bad, 0u) << what << ": " << bad << " of " << g.size() << " elements differ from torch; worst at flat index "
+                     << worst << ": ours " << g[worst] << ", torch " << w[worst] << " (max |diff| " << max_abs << ")";
+}
+
+Tensor ParityInputs::operator[](const std::string& name) const {
+  auto it = tensors_.find(name);
+  return it == tensors_.end() ? Tensor() : it->second;
+}
+
+ParityInputs expect_parity(const Fixture& fx, DType dtype, const std::vector<std::string>& diff, const ParityFn& f,
+                           const std::vector<std::string>& extra, const std::string& label) {
+  const std::string tag = fx.path().stem().string() + " (" + dtype_name(dtype) + label + ")";
+  ParityInputs in;
+  Tensors leaves;
+  std::vector<std::string> leaf_names;
+  for (const std::string& n : diff) {
+    if (!fx.has(n)) continue;
+    Tensor t = fx.get(n, dtype);
+    t.set_requires_grad(true);
+    in.set(n, t);
+    leaves.push_back(t);
+    leaf_names.push_back(n);
+  }
+  for (const std::string& n : extra)
+    if (fx.has(n)) in.set(n, fx.get(n, dtype));
+  const Tolerance tol = parity_tolerance(dtype);
+  Tensor y = f(in);
+  expect_close(tag + " forward", y, fx.get("y"), tol);
+  Tensors grads = grad({y}, leaves, {fx.get("gy", dtype)});
+  for (size_t i = 0; i < leaves.size(); ++i)
+    expect_close(tag + " gradient of " + leaf_names[i], grads[i], fx.get("g" + leaf_names[i]), tol);
+  return in;
+}
 
 }  // namespace hf::test

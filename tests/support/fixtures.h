@@ -2,11 +2,13 @@
 // that script's docstring): one file per case, holding named float32 / float64 / int64 tensors.
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "framework/core/tensor.h"
+#include "framework/core/dtype.h"
 
 namespace hf::test {
 
@@ -37,5 +39,40 @@ class Fixture {
 
 // <source root>/tests/fixtures.
 std::filesystem::path fixtures_dir();
+
+// --- comparing against a fixture -----------------------------------------------------------------------------------
+
+struct Tolerance {
+  double rtol, atol;
+};
+// float32 runs: 1e-4 relative and absolute (our rounding only, the reference being float64); float64: 1e-10.
+Tolerance parity_tolerance(DType dtype);
+
+// Expects |got - want| <= atol + rtol * |want| everywhere and equal shapes; a failure names `what`, the number of
+// elements off, the worst one with both values, and the largest absolute difference.
+void expect_close(const std::string& what, const Tensor& got, const Tensor& want, Tolerance tol);
+
+// The tensors a parity case feeds its op, by fixture name (x, w, b, running_mean...); absent ones are undefined.
+class ParityInputs {
+ public:
+  Tensor operator[](const std::string& name) const;
+  void set(const std::string& name, const Tensor& t) { tensors_[name] = t; }
+
+ private:
+  std::map<std::string, Tensor> tensors_;
+};
+
+// Runs f for float32, then float64.
+inline void for_each_float_dtype(const std::function<void(DType)>& f) {
+  for (DType t : {DType::f32, DType::f64}) f(t);
+}
+
+using ParityFn = std::function<Tensor(const ParityInputs&)>;
+
+// Loads the fixture's `diff` tensors that exist (x, w, b...) in `dtype`, requiring grad, and the `extra` ones
+// without grad; runs f; expects its output to match "y" and the gradients for upstream "gy" to match "g<name>".
+// Failures are labelled "<case> (<dtype><label>)". Returns the inputs (f may have updated extras in place).
+ParityInputs expect_parity(const Fixture& fx, DType dtype, const std::vector<std::string>& diff, const ParityFn& f,
+                           const std::vector<std::string>& extra = {}, const std::string& label = "");
 
 }  // namespace hf::test
