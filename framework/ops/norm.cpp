@@ -47,13 +47,22 @@ std::vector<int64_t> axes_from(int64_t first, int64_t ndim, bool skip_channel) {
   return axes;
 }
 
+// Mean over `axes` (kept). With the batch axis among them, the trailing axes go first and the batch axis last:
+// for a contiguous [N, C, H, W] input the big reduction then reads memory in order instead of transposing a copy.
+Tensor mean_keep(const Tensor& t, const std::vector<int64_t>& axes) {
+  if (axes.size() > 1 && axes.front() == 0) {
+    return mean(mean(t, std::vector<int64_t>(axes.begin() + 1, axes.end()), /*keepdim=*/true), {0}, /*keepdim=*/true);
+  }
+  return mean(t, axes, /*keepdim=*/true);
+}
+
 // (x - mean) * rsqrt(var + eps) * weight + bias, the variance biased, over `axes` (kept); the weight is folded
 // into the small per-group scale so the full-size work is one subtraction, one multiply and the optional add.
 Tensor normalize_with_batch_stats(const Tensor& x, const std::vector<int64_t>& axes, const Tensor& w, const Tensor& b,
                                   double eps, Tensor& mean_out, Tensor& var_out) {
-  mean_out = mean(x, axes, /*keepdim=*/true);
+  mean_out = mean_keep(x, axes);
   Tensor d = sub(x, mean_out);
-  var_out = mean(square(d), axes, /*keepdim=*/true);
+  var_out = mean_keep(square(d), axes);
   Tensor scale = rsqrt(add(var_out, eps));
   if (w.defined()) scale = mul(scale, channel_view(w, x.dim()));
   Tensor y = mul(d, scale);
