@@ -126,36 +126,43 @@ def conv_transpose2d_case(name, seed, n, cin, h, w_, cout_per_group, kh, kw, str
 
 # --- pooling -----------------------------------------------------------------------------------------------------
 
-def avg_pool_case(name, seed, shape, kernel, stride, padding, count_include_pad):
+def avg_pool_case(name, seed, shape, kernel, stride, padding, count_include_pad, ceil_mode=False):
     c = Case(seed)
     x = c.randn(*shape)
-    y, leaves = run(lambda x: F.avg_pool2d(x, kernel, stride, padding, ceil_mode=False,
+    y, leaves = run(lambda x: F.avg_pool2d(x, kernel, stride, padding, ceil_mode=ceil_mode,
                                            count_include_pad=count_include_pad), {"x": x})
     data = {"x": x, **finish(c, y, leaves, ["x"])}
     data.update(kernel=ints(*kernel), stride=ints(*stride), padding=ints(*padding),
-                count_include_pad=ints(int(count_include_pad)), ceil_mode=ints(0))
+                count_include_pad=ints(int(count_include_pad)), ceil_mode=ints(int(ceil_mode)))
     write_fixture(name, data)
 
 
-def max_pool_case(name, seed, shape, kernel, stride, padding):
+def max_pool_case(name, seed, shape, kernel, stride, padding, ceil_mode=False, ties=False):
+    """ties: integer-valued input, clamped below at 0 (as after a ReLU), so windows hold equal maxima and the
+    tie-breaking rule (torch: the first maximum in row-major window order) decides where gradients go."""
     c = Case(seed)
     x = c.randn(*shape)
-    y, leaves = run(lambda x: F.max_pool2d(x, kernel, stride, padding), {"x": x})
+    if ties:
+        x = torch.clamp(torch.round(x * 1.5), min=0.0)
+    y, leaves = run(lambda x: F.max_pool2d(x, kernel, stride, padding, ceil_mode=ceil_mode), {"x": x})
     data = {"x": x, **finish(c, y, leaves, ["x"])}
-    data.update(kernel=ints(*kernel), stride=ints(*stride), padding=ints(*padding))
+    data.update(kernel=ints(*kernel), stride=ints(*stride), padding=ints(*padding), ceil_mode=ints(int(ceil_mode)))
     write_fixture(name, data)
 
 
 # --- FIR resampling (StyleGAN2-ADA's reference implementation, torch_utils/ops/upfirdn2d.py) ------------------------
 
-def upfirdn2d_ref(x, f, up=1, down=1, padding=(0, 0, 0, 0), flip_filter=False, gain=1):
-    """_upfirdn2d_ref for a 2-D filter and equal x/y factors: zero-insertion upsampling, pad (or crop), depthwise
-    conv2d with the flipped (true convolution) filter times gain, then keep every down-th pixel."""
+def upfirdn2d_ref(x, f, up=(1, 1), down=(1, 1), padding=(0, 0, 0, 0), flip_filter=False, gain=1):
+    """_upfirdn2d_ref for a 2-D filter, up = (upx, upy), down = (downx, downy): zero-insertion upsampling, pad (or
+    crop, where negative), depthwise conv2d with the flipped (true convolution) filter times gain, then keep every
+    down-th pixel."""
     n, ch, ih, iw = x.shape
+    upx, upy = up
+    downx, downy = down
     padx0, padx1, pady0, pady1 = padding
     x = x.reshape([n, ch, ih, 1, iw, 1])
-    x = F.pad(x, [0, up - 1, 0, 0, 0, up - 1])
-    x = x.reshape([n, ch, ih * up, iw * up])
+    x = F.pad(x, [0, upx - 1, 0, 0, 0, upy - 1])
+    x = x.reshape([n, ch, ih * upy, iw * upx])
     x = F.pad(x, [max(padx0, 0), max(padx1, 0), max(pady0, 0), max(pady1, 0)])
     x = x[:, :, max(-pady0, 0): x.shape[2] - max(-pady1, 0), max(-padx0, 0): x.shape[3] - max(-padx1, 0)]
     f = f * (gain ** (f.ndim / 2))
@@ -164,16 +171,19 @@ def upfirdn2d_ref(x, f, up=1, down=1, padding=(0, 0, 0, 0), flip_filter=False, g
         f = f.flip(list(range(f.ndim)))
     f = f[np.newaxis, np.newaxis].repeat([ch, 1] + [1] * f.ndim)
     x = F.conv2d(x, f, groups=ch)
-    return x[:, :, ::down, ::down]
+    return x[:, :, ::downy, ::downx]
 
 
 def upfirdn2d_case(name, seed, shape, filt, up, down, padding, flip_filter, gain):
+    """up, down: an int (both axes) or (x, y); stored as (x, y)."""
     c = Case(seed)
     x = c.randn(*shape)
     filt = filt.float()
+    up = (up, up) if isinstance(up, int) else up
+    down = (down, down) if isinstance(down, int) else down
     y, leaves = run(lambda x: upfirdn2d_ref(x, filt.double(), up, down, padding, flip_filter, gain), {"x": x})
     data = {"x": x, "filter": filt, **finish(c, y, leaves, ["x"])}
-    data.update(up=ints(up), down=ints(down), padding=ints(*padding), flip_filter=ints(int(flip_filter)),
+    data.update(up=ints(*up), down=ints(*down), padding=ints(*padding), flip_filter=ints(int(flip_filter)),
                 gain=f64(gain))
     write_fixture(name, data)
 
@@ -304,6 +314,13 @@ def main():
     avg_pool_case("avg_pool2d_asymmetric", 304, (1, 2, 7, 8), (3, 2), (2, 1), (1, 0), False)
     max_pool_case("max_pool2d_k2", 311, (2, 3, 6, 6), (2, 2), (2, 2), (0, 0))
     max_pool_case("max_pool2d_pad", 312, (1, 2, 7, 7), (3, 3), (2, 2), (1, 1))
+    # ceil_mode: the last window starts inside the (padded) input and hangs over its end.
+    avg_pool_case("avg_pool2d_ceil_include", 305, (1, 2, 6, 6), (3, 3), (2, 2), (1, 1), True, ceil_mode=True)
+    avg_pool_case("avg_pool2d_ceil_exclude", 306, (1, 2, 6, 7), (3, 3), (2, 2), (1, 1), False, ceil_mode=True)
+    avg_pool_case("avg_pool2d_ceil_nopad", 307, (1, 2, 7, 6), (2, 2), (2, 2), (0, 0), True, ceil_mode=True)
+    max_pool_case("max_pool2d_ceil", 313, (1, 2, 6, 7), (3, 3), (2, 2), (1, 1), ceil_mode=True)
+    max_pool_case("max_pool2d_ties_overlap", 314, (1, 2, 7, 7), (3, 3), (2, 2), (1, 1), ties=True)
+    max_pool_case("max_pool2d_ties_k2", 315, (1, 2, 6, 6), (2, 2), (2, 2), (0, 0), ties=True)
 
     f1331 = setup_filter_1331()
     # StyleGAN2-ADA upsample2d(up=2): padding (pad0, pad1) = ((4 - 2 + 1) // 2 + 1, (4 - 2) // 2), gain up^2.
@@ -316,11 +333,20 @@ def main():
     upfirdn2d_case("upfirdn2d_asym_up2", 404, (1, 2, 4, 5), asym, 2, 1, (1, 2, 0, 1), False, 2.0)
     asym2 = g.rand(3, 4, lo=0.1, hi=1.0).double()
     upfirdn2d_case("upfirdn2d_asym_flip_down2", 405, (1, 2, 7, 8), asym2, 1, 2, (2, 1, 1, 2), True, 1.0)
+    # Negative padding crops; per-axis factors (upx, upy), (downx, downy).
+    upfirdn2d_case("upfirdn2d_crop", 406, (1, 2, 5, 6), asym, 2, 1, (-1, 2, 1, -2), False, 1.5)
+    upfirdn2d_case("upfirdn2d_per_axis", 407, (1, 2, 6, 5), asym2, (2, 1), (1, 2), (1, 2, 2, 0), False, 1.0)
 
     resize_case("resize_bilinear_up", 501, (1, 2, 4, 5), (7, 9), "bilinear")
     resize_case("resize_bilinear_down", 502, (1, 2, 8, 9), (5, 4), "bilinear")
     resize_case("resize_nearest_up", 503, (1, 2, 4, 5), (7, 9), "nearest")
     resize_case("resize_nearest_down", 504, (1, 2, 8, 9), (5, 4), "nearest")
+    resize_case("resize_bilinear_up2", 505, (1, 2, 4, 5), (8, 10), "bilinear")
+    resize_case("resize_nearest_up2", 506, (1, 2, 4, 5), (8, 10), "nearest")
+    # Ratios whose float32 scale (in / out rounded) lands just off an integer source index.
+    resize_case("resize_nearest_odd", 507, (1, 1, 10, 7), (6, 12), "nearest")
+    resize_case("resize_nearest_odd2", 508, (1, 1, 26, 39), (22, 33), "nearest")
+    resize_case("resize_bilinear_odd", 509, (1, 1, 10, 7), (6, 12), "bilinear")
     shuffle_case("pixel_shuffle", 511, (2, 8, 3, 2), 2, False)
     shuffle_case("pixel_unshuffle", 512, (2, 2, 6, 4), 2, True)
 
