@@ -90,7 +90,9 @@ TEST(BatchNorm, Gradients) {
   Tensor x = test::uniform64({3, 2, 2, 2}, 1);
   Tensor w = test::uniform64({2}, 2, 0.5, 1.5), b = test::uniform64({2}, 3);
   test::expect_gradients("batch_norm train affine",
-                         [](const Tensors& in) { return Tensors{batch_norm(in[0], Tensor(), Tensor(), in[1], in[2], true)}; },
+                         [](const Tensors& in) {
+                           return Tensors{batch_norm(in[0], Tensor(), Tensor(), in[1], in[2], true)};
+                         },
                          {x, w, b});
   Tensor rm = t64({0.1, -0.2}, {2}), rv = t64({1, 2}, {2});
   test::expect_gradients("batch_norm train with running stats, no affine",
@@ -100,12 +102,16 @@ TEST(BatchNorm, Gradients) {
                          {x});
   Tensor erm = test::uniform64({2}, 4), erv = test::uniform64({2}, 5, 0.5, 1.5);
   test::expect_gradients("batch_norm eval (grads to the stats too)",
-                         [](const Tensors& in) { return Tensors{batch_norm(in[0], in[1], in[2], in[3], in[4], false)}; },
+                         [](const Tensors& in) {
+                           return Tensors{batch_norm(in[0], in[1], in[2], in[3], in[4], false)};
+                         },
                          {x, erm, erv, w, b});
   Tensor x3 = test::uniform64({4, 3}, 8);
   Tensor w3 = test::uniform64({3}, 9, 0.5, 1.5);
   test::expect_gradients("batch_norm [N, C] weight only",
-                         [](const Tensors& in) { return Tensors{batch_norm(in[0], Tensor(), Tensor(), in[1], Tensor(), true)}; },
+                         [](const Tensors& in) {
+                           return Tensors{batch_norm(in[0], Tensor(), Tensor(), in[1], Tensor(), true)};
+                         },
                          {x3, w3});
 }
 
@@ -126,7 +132,8 @@ TEST(BatchNorm, Errors) {
                {"batch_norm", "float64[2]", "[N, C, ...]"});
   expect_error([&] { batch_norm(x, Tensor(), Tensor(), Tensor::ones({2}, DType::f32), Tensor(), true); },
                {"batch_norm", "weight", "dtype"});
-  expect_error([&] { batch_norm(Tensor(), Tensor(), Tensor(), Tensor(), Tensor(), true); }, {"batch_norm", "undefined"});
+  expect_error([&] { batch_norm(Tensor(), Tensor(), Tensor(), Tensor(), Tensor(), true); },
+               {"batch_norm", "undefined"});
 }
 
 // x: [N=2, C=2, L=4]; instance (0, 0) is 1, 2, 3, 4 (mean 2.5, biased var 1.25, unbiased 5/3).
@@ -159,15 +166,21 @@ TEST(InstanceNorm, Gradients) {
   Tensor x = test::uniform64({2, 2, 2, 3}, 11);
   Tensor w = test::uniform64({2}, 12, 0.5, 1.5), b = test::uniform64({2}, 13);
   test::expect_gradients("instance_norm affine",
-                         [](const Tensors& in) { return Tensors{instance_norm(in[0], Tensor(), Tensor(), in[1], in[2], true)}; },
+                         [](const Tensors& in) {
+                           return Tensors{instance_norm(in[0], Tensor(), Tensor(), in[1], in[2], true)};
+                         },
                          {x, w, b});
   Tensor rm = t64({0.1, -0.2}, {2}), rv = t64({1, 2}, {2});
   test::expect_gradients("instance_norm with running stats",
-                         [rm, rv](const Tensors& in) { return Tensors{instance_norm(in[0], rm, rv, Tensor(), Tensor(), true)}; },
+                         [rm, rv](const Tensors& in) {
+                           return Tensors{instance_norm(in[0], rm, rv, Tensor(), Tensor(), true)};
+                         },
                          {x});
   Tensor erm = test::uniform64({2}, 14), erv = test::uniform64({2}, 15, 0.5, 1.5);
   test::expect_gradients("instance_norm from running stats",
-                         [](const Tensors& in) { return Tensors{instance_norm(in[0], in[1], in[2], in[3], Tensor(), false)}; },
+                         [](const Tensors& in) {
+                           return Tensors{instance_norm(in[0], in[1], in[2], in[3], Tensor(), false)};
+                         },
                          {x, erm, erv, w});
 }
 

@@ -90,7 +90,8 @@ TEST(TorchParityFixtures, ReaderErrorsNameTheFileAndTensor) {
                {"hf_fixture_trail", "2 unexpected bytes"});
   std::string bad_dtype = one_tensor("q");
   bad_dtype[2 + 1] = 9;
-  expect_error([&] { Fixture::load(write_temp("dtype", head + bad_dtype)); }, {"hf_fixture_dtype", "tensor 'q'", "dtype"});
+  expect_error([&] { Fixture::load(write_temp("dtype", head + bad_dtype)); },
+               {"hf_fixture_dtype", "tensor 'q'", "dtype"});
   expect_error([&] { Fixture::load(write_temp("dup", std::string("HFFIXT01") + le(2, 4) + one_tensor("a") +
                                                      one_tensor("a"))); },
                {"tensor 'a'", "twice"});

@@ -59,7 +59,8 @@ class Reader {
 Fixture Fixture::load(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
-  HF_CHECK(in.good(), "fixture ", file, ": cannot open (regenerate with /usr/bin/python3 scripts/make_torch_fixtures.py)");
+  HF_CHECK(in.good(), "fixture ", file,
+           ": cannot open (regenerate with /usr/bin/python3 scripts/make_torch_fixtures.py)");
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   Reader r(bytes, file);
   const char* magic = r.take(sizeof(kMagic), "the magic");
@@ -150,7 +151,9 @@ double Fixture::number(const std::string& name) const {
 
 std::filesystem::path fixtures_dir() { return std::filesystem::path(HEADFORGE_SOURCE_ROOT) / "tests" / "fixtures"; }
 
-Tolerance parity_tolerance(DType dtype) { return dtype == DType::f32 ? Tolerance{1e-4, 1e-4} : Tolerance{1e-10, 1e-10}; }
+Tolerance parity_tolerance(DType dtype) {
+  return dtype == DType::f32 ? Tolerance{1e-4, 1e-4} : Tolerance{1e-10, 1e-10};
+}
 
 void expect_close(const std::string& what, const Tensor& got, const Tensor& want, Tolerance tol) {
   ASSERT_TRUE(got.defined()) << what << ": no result";
