@@ -103,20 +103,34 @@ TEST(TorchParityFixtures, ReaderErrorsNameTheFileAndTensor) {
 
 // --- normalisation -----------------------------------------------------------------------------------------------
 
-void batch_norm_parity(const std::string& name) {
-  Fixture fx = Fixture::named(name);
-  const bool training = fx.integer("training") != 0;
-  const double momentum = fx.number("momentum"), eps = fx.number("eps");
+using NormFn = std::function<Tensor(const ParityInputs&, const Tensor& x)>;
+
+// Runs a norm case in both dtypes and, for 4-D inputs, also on a channels-last copy of x; checks the updated
+// running statistics where the fixture has them.
+void norm_parity(const Fixture& fx, const NormFn& f) {
+  const bool four_d = fx.get("x").dim() == 4;
   test::for_each_float_dtype([&](DType dtype) {
-    ParityInputs in = expect_parity(fx, dtype, {"x", "w", "b"}, [&](const ParityInputs& in) {
-      return batch_norm(in["x"], in["running_mean"], in["running_var"], in["w"], in["b"], training, momentum, eps);
-    }, {"running_mean", "running_var"});
-    if (fx.has("running_mean_out")) {
-      const std::string tag = name + " (" + dtype_name(dtype) + ")";
+    for (bool cl : {false, true}) {
+      if (cl && !four_d) continue;
+      const std::string label = cl ? ", channels-last input" : "";
+      ParityInputs in = expect_parity(fx, dtype, {"x", "w", "b"}, [&](const ParityInputs& in) {
+        return f(in, cl ? test::channels_last(in["x"]) : in["x"]);
+      }, {"running_mean", "running_var"}, label);
+      if (!fx.has("running_mean_out")) continue;
+      const std::string tag = fx.path().stem().string() + " (" + dtype_name(dtype) + label + ")";
       const test::Tolerance tol = test::parity_tolerance(dtype);
       expect_close(tag + " running_mean", in["running_mean"], fx.get("running_mean_out"), tol);
       expect_close(tag + " running_var", in["running_var"], fx.get("running_var_out"), tol);
     }
+  });
+}
+
+void batch_norm_parity(const std::string& name) {
+  Fixture fx = Fixture::named(name);
+  const bool training = fx.integer("training") != 0;
+  const double momentum = fx.number("momentum"), eps = fx.number("eps");
+  norm_parity(fx, [&](const ParityInputs& in, const Tensor& x) {
+    return batch_norm(x, in["running_mean"], in["running_var"], in["w"], in["b"], training, momentum, eps);
   });
 }
 
@@ -129,16 +143,8 @@ TEST(TorchParityNorm, BatchNormTrain2d) { batch_norm_parity("batch_norm_train_2d
 void instance_norm_parity(const std::string& name) {
   Fixture fx = Fixture::named(name);
   const double momentum = fx.number("momentum"), eps = fx.number("eps");
-  test::for_each_float_dtype([&](DType dtype) {
-    ParityInputs in = expect_parity(fx, dtype, {"x", "w", "b"}, [&](const ParityInputs& in) {
-      return instance_norm(in["x"], in["running_mean"], in["running_var"], in["w"], in["b"], true, momentum, eps);
-    }, {"running_mean", "running_var"});
-    if (fx.has("running_mean_out")) {
-      const std::string tag = name + " (" + dtype_name(dtype) + ")";
-      const test::Tolerance tol = test::parity_tolerance(dtype);
-      expect_close(tag + " running_mean", in["running_mean"], fx.get("running_mean_out"), tol);
-      expect_close(tag + " running_var", in["running_var"], fx.get("running_var_out"), tol);
-    }
+  norm_parity(fx, [&](const ParityInputs& in, const Tensor& x) {
+    return instance_norm(x, in["running_mean"], in["running_var"], in["w"], in["b"], true, momentum, eps);
   });
 }
 

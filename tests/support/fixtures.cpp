@@ -175,6 +175,8 @@ void expect_close(const std::string& what, const Tensor& got, const Tensor& want
                      << worst << ": ours " << g[worst] << ", torch " << w[worst] << " (max |diff| " << max_abs << ")";
 }
 
+Tensor channels_last(const Tensor& x) { return permute(contiguous(permute(x, {0, 2, 3, 1})), {0, 3, 1, 2}); }
+
 Tensor ParityInputs::operator[](const std::string& name) const {
   auto it = tensors_.find(name);
   return it == tensors_.end() ? Tensor() : it->second;

@@ -62,6 +62,9 @@ class ParityInputs {
   std::map<std::string, Tensor> tensors_;
 };
 
+// The same values with channels-last strides (N, H, W, C in memory), differentiably (gradients reach x).
+Tensor channels_last(const Tensor& x);
+
 // Runs f for float32, then float64.
 inline void for_each_float_dtype(const std::function<void(DType)>& f) {
   for (DType t : {DType::f32, DType::f64}) f(t);
