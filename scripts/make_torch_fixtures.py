@@ -276,6 +276,13 @@ def block_case(name, seed):
     diff = {"x": x, "w": w, "b": b}
     y, leaves = run(block, diff)
     data = {**diff, **finish(c, y, leaves, list(diff))}
+    # Second order, as an R1-style penalty: r1 = sum(gx^2) with gx = d<y, gy>/dx, and r1's gradients.
+    gx, = torch.autograd.grad(block(**leaves), leaves["x"], data["gy"].double(), create_graph=True)
+    r1 = gx.square().sum()
+    r1_grads = torch.autograd.grad(r1, [leaves["x"], leaves["w"], leaves["b"]], allow_unused=True)
+    data["r1"] = r1.detach()
+    for k, g in zip(["x", "w", "b"], r1_grads):
+        data["r1_g" + k] = g if g is not None else torch.zeros_like(leaves[k])
     data.update(negative_slope=f64(0.2), eps=f64(1e-5))
     write_fixture(name, data)
 
