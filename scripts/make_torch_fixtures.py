@@ -46,7 +46,7 @@ def write_fixture(name, tensors):
             a = value.detach().cpu().numpy() if isinstance(value, torch.Tensor) else np.asarray(value)
             if a.dtype not in DTYPES:
                 raise ValueError(f"{name}/{key}: unsupported dtype {a.dtype}")
-            a = np.ascontiguousarray(a)
+            a = np.array(a, order="C", copy=True)  # (ascontiguousarray would make 0-d arrays 1-d)
             kb = key.encode("utf-8")
             f.write(struct.pack("<H", len(kb)))
             f.write(kb)
