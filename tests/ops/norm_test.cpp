@@ -16,24 +16,8 @@
 namespace hf {
 namespace {
 
-template <typename F>
-void expect_error(F&& f, std::initializer_list<const char*> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an hf::Error";
-  } catch (const Error& e) {
-    for (const char* p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << "'" << e.what() << "' lacks '" << p << "'";
-  }
-}
-
-Tensor t64(std::initializer_list<double> v, const Shape& s) { return Tensor::from_values(v, s, DType::f64); }
-
-void expect_near_all(const Tensor& got, const std::vector<double>& want, double tol = 1e-12) {
-  std::vector<double> g = got.to_double_vector();
-  ASSERT_EQ(g.size(), want.size());
-  for (size_t i = 0; i < g.size(); ++i) EXPECT_NEAR(g[i], want[i], tol) << "element " << i;
-}
+using test::expect_error;
+using test::t64;
 
 // x: [N=2, C=2, L=2]; channel 0 holds 1, 3 | 5, 7 (mean 4, biased var 5), channel 1 holds 0, 0 | 2, 2 (mean 1, var 1).
 Tensor bn_input() { return t64({1, 3, 0, 0, 5, 7, 2, 2}, {2, 2, 2}); }
@@ -44,15 +28,15 @@ TEST(BatchNorm, TrainingValuesAndRunningStats) {
   Tensor y = batch_norm(bn_input(), rm, rv, w, b, true, 0.1, 0.0);
   EXPECT_EQ(y.shape(), (Shape{2, 2, 2}));
   const double s5 = std::sqrt(5.0);
-  expect_near_all(y, {2 * -3 / s5 + 0.5, 2 * -1 / s5 + 0.5, -4, -4, 2 * 1 / s5 + 0.5, 2 * 3 / s5 + 0.5, 2, 2});
+  test::expect_values(y, {2 * -3 / s5 + 0.5, 2 * -1 / s5 + 0.5, -4, -4, 2 * 1 / s5 + 0.5, 2 * 3 / s5 + 0.5, 2, 2});
   // Running stats: mean (1 - 0.1) * 0 + 0.1 * batch mean; variance with the unbiased batch variance (20/3, 4/3).
-  expect_near_all(rm, {0.4, 0.1});
-  expect_near_all(rv, {0.9 + 0.1 * 20.0 / 3.0, 0.9 + 0.1 * 4.0 / 3.0});
+  test::expect_values(rm, {0.4, 0.1});
+  test::expect_values(rv, {0.9 + 0.1 * 20.0 / 3.0, 0.9 + 0.1 * 4.0 / 3.0});
   EXPECT_FALSE(rm.requires_grad());
   // No affine, no running stats, default eps.
   Tensor plain = batch_norm(bn_input(), Tensor(), Tensor(), Tensor(), Tensor(), true);
   const double d0 = std::sqrt(5.0 + 1e-5), d1 = std::sqrt(1.0 + 1e-5);
-  expect_near_all(plain, {-3 / d0, -1 / d0, -1 / d1, -1 / d1, 1 / d0, 3 / d0, 1 / d1, 1 / d1});
+  test::expect_values(plain, {-3 / d0, -1 / d0, -1 / d1, -1 / d1, 1 / d0, 3 / d0, 1 / d1, 1 / d1});
 }
 
 TEST(BatchNorm, EvalUsesRunningStats) {
@@ -60,11 +44,11 @@ TEST(BatchNorm, EvalUsesRunningStats) {
   Tensor w = t64({2, 3}, {2}), b = t64({0.5, -1}, {2});
   Tensor y = batch_norm(bn_input(), rm, rv, w, b, false, 0.1, 0.0);
   // ch0: (x - 1) / 2 * 2 + 0.5 = x - 0.5; ch1: (x + 1) / 0.5 * 3 - 1 = 6x + 5.
-  expect_near_all(y, {0.5, 2.5, 5, 5, 4.5, 6.5, 17, 17});
-  expect_near_all(rm, {1, -1});  // untouched
-  expect_near_all(rv, {4, 0.25});
+  test::expect_values(y, {0.5, 2.5, 5, 5, 4.5, 6.5, 17, 17});
+  test::expect_values(rm, {1, -1});  // untouched
+  test::expect_values(rv, {4, 0.25});
   Tensor noaffine = batch_norm(bn_input(), rm, rv, Tensor(), Tensor(), false, 0.1, 0.0);
-  expect_near_all(noaffine, {0, 1, 2, 2, 2, 3, 6, 6});
+  test::expect_values(noaffine, {0, 1, 2, 2, 2, 3, 6, 6});
 }
 
 TEST(BatchNorm, FourDimensionalAndStridedInput) {
@@ -73,17 +57,17 @@ TEST(BatchNorm, FourDimensionalAndStridedInput) {
   Tensor y = batch_norm(x, Tensor(), Tensor(), w, b, true);
   // Per channel the output has mean bias and biased variance weight^2 * var / (var + eps).
   Tensor m = mean(y, {0, 2, 3});
-  expect_near_all(m, b.to_double_vector(), 1e-12);
+  test::expect_values(m, b.to_double_vector(), 1e-12);
   // A channels-last view of the same values gives the same result.
   Tensor cl = contiguous(permute(x, {0, 2, 3, 1}));
   Tensor xv = permute(cl, {0, 3, 1, 2});
   ASSERT_FALSE(xv.is_contiguous());
-  expect_near_all(batch_norm(xv, Tensor(), Tensor(), w, b, true), y.to_double_vector(), 1e-12);
+  test::expect_values(batch_norm(xv, Tensor(), Tensor(), w, b, true), y.to_double_vector(), 1e-12);
   // float32 works too.
   Tensor y32 = batch_norm(to_dtype(x, DType::f32), Tensor(), Tensor(), to_dtype(w, DType::f32),
                           to_dtype(b, DType::f32), true);
   EXPECT_EQ(y32.dtype(), DType::f32);
-  expect_near_all(y32, y.to_double_vector(), 1e-5);
+  test::expect_values(y32, y.to_double_vector(), 1e-5);
 }
 
 TEST(BatchNorm, Gradients) {
@@ -144,22 +128,22 @@ TEST(InstanceNorm, ValuesAndRunningStats) {
   Tensor w = t64({2, 3}, {2}), b = t64({0.5, -1}, {2});
   Tensor y = instance_norm(in_input(), rm, rv, w, b, true, 0.1, 0.0);
   const double s125 = std::sqrt(1.25), s3 = std::sqrt(3.0), s5 = std::sqrt(5.0);
-  expect_near_all(y, {2 * -1.5 / s125 + 0.5, 2 * -0.5 / s125 + 0.5, 2 * 0.5 / s125 + 0.5, 2 * 1.5 / s125 + 0.5,
+  test::expect_values(y, {2 * -1.5 / s125 + 0.5, 2 * -0.5 / s125 + 0.5, 2 * 0.5 / s125 + 0.5, 2 * 1.5 / s125 + 0.5,
                       -4, -4, 2, 2,  // (0, 1): mean 3, var 1
                       2 * -1 / s3 + 0.5, 2 * -1 / s3 + 0.5, 2 * -1 / s3 + 0.5, 2 * 3 / s3 + 0.5,  // mean 1, var 3
                       3 * -3 / s5 - 1, 3 * -1 / s5 - 1, 3 * 1 / s5 - 1, 3 * 3 / s5 - 1});       // mean 4, var 5
   // Running stats get the batch mean of the instance means (2.5, 1 | 3, 4) and unbiased variances.
-  expect_near_all(rm, {0.1 * 1.75, 0.1 * 3.5});
-  expect_near_all(rv, {0.9 + 0.1 * (5.0 / 3 + 4.0) / 2, 0.9 + 0.1 * (4.0 / 3 + 20.0 / 3) / 2});
+  test::expect_values(rm, {0.1 * 1.75, 0.1 * 3.5});
+  test::expect_values(rv, {0.9 + 0.1 * (5.0 / 3 + 4.0) / 2, 0.9 + 0.1 * (4.0 / 3 + 20.0 / 3) / 2});
   Tensor plain = instance_norm(in_input(), Tensor(), Tensor(), Tensor(), Tensor(), true, 0.1, 0.0);
-  expect_near_all(slice(plain, 0, 0, 1), {-1.5 / s125, -0.5 / s125, 0.5 / s125, 1.5 / s125, -1, -1, 1, 1});
+  test::expect_values(slice(plain, 0, 0, 1), {-1.5 / s125, -0.5 / s125, 0.5 / s125, 1.5 / s125, -1, -1, 1, 1});
 }
 
 TEST(InstanceNorm, RunningStatsMode) {
   Tensor rm = t64({1, -1}, {2}), rv = t64({4, 0.25}, {2});
   Tensor y = instance_norm(in_input(), rm, rv, Tensor(), Tensor(), false, 0.1, 0.0);
-  expect_near_all(slice(y, 0, 0, 1), {0, 0.5, 1, 1.5, 6, 6, 10, 10});
-  expect_near_all(rm, {1, -1});
+  test::expect_values(slice(y, 0, 0, 1), {0, 0.5, 1, 1.5, 6, 6, 10, 10});
+  test::expect_values(rm, {1, -1});
 }
 
 TEST(InstanceNorm, Gradients) {

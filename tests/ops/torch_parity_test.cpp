@@ -20,6 +20,7 @@
 #include "framework/ops/activation.h"
 #include "framework/ops/norm.h"
 #include "tests/support/fixtures.h"
+#include "tests/support/op_check.h"
 
 namespace hf {
 namespace {
@@ -31,16 +32,7 @@ using test::ParityInputs;
 
 // --- the fixture reader ------------------------------------------------------------------------------------------
 
-template <typename F>
-void expect_error(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an hf::Error";
-  } catch (const Error& e) {
-    for (const std::string& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << "'" << e.what() << "' lacks '" << p << "'";
-  }
-}
+using test::expect_error;
 
 std::filesystem::path write_temp(const std::string& name, const std::string& bytes) {
   std::filesystem::path p = std::filesystem::temp_directory_path() / ("hf_fixture_" + name + ".hfx");
