@@ -25,6 +25,11 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# GCC 12's SLP vectoriser miscompiles passing small structs of constants by value under -march=native (AVX-512):
+# a default Conv2dGeometry{} arrived with pad_h = 1. Loop vectorisation stays on.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-tree-slp-vectorize)
+endif()
 
 # Where tests look for ../shared (overridable at run time with HEADFORGE_SHARED).
 set(HEADFORGE_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")

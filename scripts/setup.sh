@@ -28,6 +28,9 @@ packages=(
   libcli11-dev         # the headforge CLI
   libopenimageio-dev   # framework/io/image: PNG, EXR, JPEG, TIFF reading/writing and filtered resizing
   libopenmesh-dev      # framework/io/mesh: OBJ/PLY reading with per-halfedge UVs
+  libdnnl-dev          # oneDNN: the fast convolution kernels (ops/conv_onednn.cpp)
+  libyaml-cpp-dev      # framework/io/config: YAML configs
+  nlohmann-json3-dev   # the CLI's --json output
 )
 
 missing=()
