@@ -12,6 +12,7 @@
 #include "framework/ops/elementwise.h"
 #include "framework/ops/index.h"
 #include "framework/ops/matmul.h"
+#include "framework/ops/norm.h"
 #include "framework/ops/pad.h"
 #include "framework/ops/pool.h"
 #include "framework/ops/reduce.h"
