@@ -13,6 +13,7 @@
 
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
+#include "framework/io/image/image.h"
 
 namespace hf::train {
 
@@ -225,6 +226,13 @@ fs::path Trainer::write_checkpoint() {
   last_checkpoint_ = file;
   last_checkpoint_step_ = step_;
   log_.debug("checkpoint " + file.string());
+  if (Tensor grid = sample_grid(); grid.defined()) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "samples-%06lld.png", static_cast<long long>(images_ / 1000));
+    io::ImageWriteOptions w;
+    w.tensor = w.file = io::ColorEncoding::srgb;
+    io::write_image(dir_.root() / name, grid, w);
+  }
   return file;
 }
 

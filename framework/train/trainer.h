@@ -65,7 +65,8 @@ class Trainer {
   const TrainerOptions& options() const { return opt_; }
   Log& log() { return log_; }
 
-  // The current state as a checkpoint, and writing it as checkpoints/ckpt-<step>.h5 (+ latest.h5, pruning).
+  // The current state as a checkpoint, and writing it as checkpoints/ckpt-<step>.h5 (+ latest.h5, pruning,
+  // and the stage's sample grid).
   io::Checkpoint capture() const;
   std::filesystem::path write_checkpoint();
 
@@ -82,6 +83,9 @@ class Trainer {
   virtual int64_t epoch() const { return 0; }
   // One optimisation step: forward, check_loss, backward, check_gradients, optimiser step.
   virtual StepResult train_step() = 0;
+  // A grid of the current model's samples, [C, H, W] sRGB-encoded in [0, 1], written beside every checkpoint
+  // as samples-<kimg>.png (kimg = thousands of images seen); undefined when the stage has no images to show.
+  virtual Tensor sample_grid() { return Tensor(); }
 
   // hf::Error "step N: loss 'NAME' is nan" unless the (one-element) loss is finite.
   void check_loss(const std::string& name, const Tensor& loss) const;

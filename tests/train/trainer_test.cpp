@@ -11,13 +11,16 @@
 #include <fstream>
 #include <memory>
 
+#include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
 #include "framework/io/checkpoint/checkpoint.h"
+#include "framework/io/image/image.h"
 #include "framework/nn/mlp.h"
 #include "framework/ops/activation.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/index.h"
 #include "framework/ops/reduce.h"
+#include "framework/ops/shape.h"
 #include "framework/optim/adam.h"
 #include "framework/train/run_summary.h"
 #include "framework/train/sampler.h"
@@ -76,6 +79,7 @@ class TinyTrainer : public train::Trainer {
     y_ = Tensor::from_vector<float>(y, {32, 1});
   }
   int64_t nan_loss_at = -1, inf_grad_at = -1, stop_at = -1, sigint_at = -1;
+  bool with_samples = false;
   std::shared_ptr<MLP> net() { return net_; }
 
  protected:
@@ -87,6 +91,16 @@ class TinyTrainer : public train::Trainer {
   SavedState data_cursor() const override { return sampler_.state(); }
   void restore_data_cursor(const SavedState& s) override { sampler_.load_state(s); }
   int64_t epoch() const override { return sampler_.epoch(); }
+  // The network's output over a 6x4 grid of inputs, squashed to [0, 1]: a stand-in for a stage's samples.
+  Tensor sample_grid() override {
+    if (!with_samples) return Tensor();
+    NoGradGuard no_grad;
+    std::vector<float> pts;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 6; ++c) pts.insert(pts.end(), {c / 5.0f * 2 - 1, r / 3.0f * 2 - 1});
+    Tensor out = hf::sigmoid(net_->forward(Tensor::from_vector<float>(pts, {24, 2})));
+    return reshape(out, {1, 4, 6});
+  }
   train::StepResult train_step() override {
     const int64_t now = step() + 1;
     Tensor index = Tensor::from_vector<int64_t>(sampler_.next(4), {4});
@@ -338,6 +352,31 @@ TEST(SamplerTest, EpochsArePermutationsAndTheCursorRoundTrips) {
   expect_message([&] { other.load_state(st); }, {"samples 5 items", "has 6"});
   st.tensors[0].second = Tensor::from_vector<int64_t>({0, 0, 1, 2, 3}, {5});
   expect_message([&] { r.load_state(st); }, {"not a permutation"});
+}
+
+}  // namespace
+}  // namespace hf
+
+namespace hf {
+namespace {
+
+TEST_F(TrainerTest, SampleGridsBesideCheckpoints) {
+  TinyTrainer t(options("samples", 20));
+  t.with_samples = true;
+  t.run();
+  // 4 images a step: checkpoints at 5, 10, 15, 20 steps = 20, 40, 60, 80 images, all in kimg 0.
+  const fs::path grid = dir_ / "samples" / "samples-000000.png";
+  ASSERT_TRUE(fs::exists(grid)) << grid;
+  io::ImageReadOptions r;
+  r.channels = 1;
+  r.width = 6;
+  r.height = 4;
+  Tensor img = io::read_image(grid, r);
+  EXPECT_EQ(img.shape(), (Shape{1, 4, 6}));
+  TinyTrainer none(options("no-samples", 5));
+  none.run();
+  for (const auto& e : fs::directory_iterator(dir_ / "no-samples"))
+    EXPECT_EQ(e.path().filename().string().rfind("samples-", 0), std::string::npos) << e.path();
 }
 
 }  // namespace
