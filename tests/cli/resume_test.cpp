@@ -15,6 +15,7 @@
 
 #include "framework/core/rng.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/temp_dir.h"
 
 namespace hf {
 namespace {
@@ -65,16 +66,7 @@ nlohmann::json info_json(const fs::path& path) {
   return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
 }
 
-class ResumeCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hf-resume-cli-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class ResumeCli : public test::TempDirTest {};
 
 TEST_F(ResumeCli, KilledAndResumedRunsEndIdenticalToAnUninterruptedOne) {
   const fs::path a = dir_ / "straight";

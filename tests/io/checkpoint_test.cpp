@@ -17,23 +17,14 @@
 #include "framework/ops/arith.h"
 #include "framework/ops/reduce.h"
 #include "framework/optim/adam.h"
+#include "tests/support/temp_dir.h"
 
 namespace hf {
 namespace {
 
 namespace fs = std::filesystem;
 
-class CheckpointTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hf-ckpt-test-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class CheckpointTest : public test::TempDirTest {};
 
 // A module with float32 parameters, a float64 and an int64 buffer and a scalar buffer.
 class Net : public Module {

@@ -14,20 +14,14 @@
 
 #include "framework/core/error.h"
 #include "tests/support/op_check.h"
+#include "tests/support/temp_dir.h"
 
 namespace hf::io {
 namespace {
 namespace fs = std::filesystem;
 
-class ImageIO : public ::testing::Test {
+class ImageIO : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const char* test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() / ("hf-image-test-" + std::to_string(::getpid()) + "-" + test);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path path(const std::string& name) const { return dir_ / name; }
   // Files in the folder other than the ones the test wrote on purpose (temporaries left behind).
   std::vector<std::string> listing() const {
@@ -36,7 +30,6 @@ class ImageIO : public ::testing::Test {
     std::sort(names.begin(), names.end());
     return names;
   }
-  fs::path dir_;
 };
 
 // A [c, h, w] tensor whose values are k / levels for pseudo-random integers k (exactly representable codes).

@@ -13,25 +13,18 @@
 
 #include "framework/core/error.h"
 #include "tests/support/op_check.h"
+#include "tests/support/temp_dir.h"
 
 namespace hf::io {
 namespace {
 namespace fs = std::filesystem;
 
-class MeshIO : public ::testing::Test {
+class MeshIO : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const char* test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() / ("hf-mesh-test-" + std::to_string(::getpid()) + "-" + test);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path write_text(const std::string& name, const std::string& text) const {
     std::ofstream(dir_ / name, std::ios::binary) << text;
     return dir_ / name;
   }
-  fs::path dir_;
 };
 
 void expect_error(const std::function<void()>& f, const std::vector<std::string>& parts) {

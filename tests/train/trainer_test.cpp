@@ -25,22 +25,15 @@
 #include "framework/train/run_summary.h"
 #include "framework/train/sampler.h"
 #include "framework/train/trainer.h"
+#include "tests/support/temp_dir.h"
 
 namespace hf {
 namespace {
 
 namespace fs = std::filesystem;
 
-class TrainerTest : public ::testing::Test {
+class TrainerTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hf-trainer-test-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   train::TrainerOptions options(const std::string& out, int64_t steps = 20) const {
     train::TrainerOptions o;
     o.stage = "tiny";
@@ -56,7 +49,6 @@ class TrainerTest : public ::testing::Test {
     o.quiet = true;
     return o;
   }
-  fs::path dir_;
 };
 
 // A 2-8-1 MLP fitting 32 fixed points with Adam; batches from an EpochSampler, inputs jittered by a
