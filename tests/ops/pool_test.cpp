@@ -226,13 +226,7 @@ TEST(Pool, SameResultForAnyThreadCount) {
         max_pool2d(channels_last(x), 3, 1, 1).to_double_vector(),
         max_pool2d_backward(g, idx, x.shape()).to_double_vector()};
   };
-  const int saved = num_threads();
-  set_num_threads(1);
-  auto one = run();
-  set_num_threads(4);
-  auto many = run();
-  set_num_threads(saved);
-  EXPECT_EQ(one, many);
+  test::expect_same_for_1_and_4_threads(run);
 }
 
 }  // namespace hf

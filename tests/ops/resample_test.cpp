@@ -428,13 +428,7 @@ TEST(Resample, SameResultForAnyThreadCount) {
                                             resize_bilinear_backward(g, x.shape()).to_double_vector(),
                                             resize_nearest_backward(g, x.shape()).to_double_vector()};
   };
-  const int saved = num_threads();
-  set_num_threads(1);
-  auto one = run();
-  set_num_threads(4);
-  auto many = run();
-  set_num_threads(saved);
-  EXPECT_EQ(one, many);
+  test::expect_same_for_1_and_4_threads(run);
 }
 
 }  // namespace hf

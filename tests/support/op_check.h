@@ -13,6 +13,7 @@
 
 #include "framework/autograd/gradcheck.h"
 #include "framework/core/rng.h"
+#include "framework/core/threads.h"
 #include "framework/core/tensor.h"
 
 namespace hf::test {
@@ -38,6 +39,18 @@ void expect_error(const std::function<void()>& f, std::initializer_list<std::str
 inline void expect_error(const std::function<void()>& f, const std::string& part) { expect_error(f, {part}); }
 // The message of the hf::Error that f throws ("" when it throws none).
 std::string error_message(const std::function<void()>& f);
+
+// Runs `run` with 1 and with 4 threads (restoring the pool size) and expects identical results.
+template <typename F>
+void expect_same_for_1_and_4_threads(F&& run) {
+  const int saved = num_threads();
+  set_num_threads(1);
+  auto one = run();
+  set_num_threads(4);
+  auto many = run();
+  set_num_threads(saved);
+  EXPECT_EQ(one, many);
+}
 
 // <source root>/../shared, or $HEADFORGE_SHARED; nullopt when absent.
 std::optional<std::filesystem::path> shared_dir();
