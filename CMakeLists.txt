@@ -35,6 +35,9 @@ endif()
 set(HEADFORGE_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(framework)
+add_subdirectory(datasets)
+add_subdirectory(losses)
+add_subdirectory(models)
 add_subdirectory(experiments)
 add_subdirectory(bench)
 

@@ -1,0 +1,9 @@
+# The paper's networks (models/), each file citing the section it implements. Built on framework/ and datasets/.
+file(GLOB_RECURSE HF_MODELS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(HF_MODELS_SOURCES)
+  add_library(hf_models STATIC ${HF_MODELS_SOURCES})
+  target_link_libraries(hf_models PUBLIC hf_datasets hf_framework)
+else()  # no sources yet: a header-only target, so dependants link the same way
+  add_library(hf_models INTERFACE)
+  target_link_libraries(hf_models INTERFACE hf_datasets hf_framework)
+endif()
