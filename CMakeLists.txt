@@ -36,6 +36,7 @@ set(HEADFORGE_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(framework)
 add_subdirectory(datasets)
+add_subdirectory(render)
 add_subdirectory(losses)
 add_subdirectory(models)
 add_subdirectory(experiments)

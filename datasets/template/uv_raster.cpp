@@ -1,0 +1,153 @@
+#include "datasets/template/uv_raster.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "framework/core/error.h"
+
+namespace hf::data {
+
+int64_t UvRaster::covered_texels() const {
+  return std::count_if(face.begin(), face.end(), [](int32_t f) { return f >= 0; });
+}
+
+namespace {
+
+// Edge function of (a -> b) at p: positive on the left for a counter-clockwise triangle.
+inline double edge(double ax, double ay, double bx, double by, double px, double py) {
+  return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+}
+
+// Top-left fill rule in texel space (x right, y down): a texel centre exactly on an edge belongs to the triangle
+// only for top or left edges, so triangles sharing an edge never both claim it.
+inline bool owns_edge(double ax, double ay, double bx, double by) {
+  const double dx = bx - ax, dy = by - ay;
+  return (dy < 0) || (dy == 0 && dx > 0);
+}
+
+}  // namespace
+
+UvRaster rasterize_uv(const io::TriMesh& mesh, int64_t width, int64_t height) {
+  HF_CHECK(mesh.has_uvs(), "rasterize_uv: the mesh has no UVs");
+  HF_CHECK(width > 0 && height > 0, "rasterize_uv: size must be positive, got ", width, "x", height);
+  UvRaster r;
+  r.width = width;
+  r.height = height;
+  const size_t n = static_cast<size_t>(width * height);
+  r.face.assign(n, -1);
+  r.bary.assign(n, {0.f, 0.f, 0.f});
+  std::vector<uint8_t> hits(n, 0);
+  for (int64_t f = 0; f < mesh.num_faces(); ++f) {
+    double x[3], y[3];
+    for (int k = 0; k < 3; ++k) {
+      const auto& uv = mesh.uvs[static_cast<size_t>(mesh.face_uvs[static_cast<size_t>(f)][k])];
+      x[k] = uv[0] * width;                   // texel-space x (centres at c + 0.5)
+      y[k] = (1.0 - static_cast<double>(uv[1])) * height;  // texel-space y, down
+    }
+    double area = edge(x[0], y[0], x[1], y[1], x[2], y[2]);
+    if (area == 0) continue;  // degenerate in UV: covers nothing
+    // Orient so that the interior has positive edge functions (y down flips the usual sense).
+    int i0 = 0, i1 = 1, i2 = 2;
+    if (area < 0) {
+      std::swap(i1, i2);
+      area = -area;
+    }
+    const double xs[3] = {x[i0], x[i1], x[i2]}, ys[3] = {y[i0], y[i1], y[i2]};
+    const int64_t c0 = std::max<int64_t>(0, static_cast<int64_t>(std::floor(std::min({xs[0], xs[1], xs[2]}) - 0.5)));
+    const int64_t c1 = std::min<int64_t>(width - 1, static_cast<int64_t>(std::ceil(std::max({xs[0], xs[1], xs[2]}) - 0.5)));
+    const int64_t r0 = std::max<int64_t>(0, static_cast<int64_t>(std::floor(std::min({ys[0], ys[1], ys[2]}) - 0.5)));
+    const int64_t r1 = std::min<int64_t>(height - 1, static_cast<int64_t>(std::ceil(std::max({ys[0], ys[1], ys[2]}) - 0.5)));
+    // With y down and positive area, the edge a->b has the interior on the side where edge() > 0; an edge is "top" or
+    // "left" in the usual raster sense when its direction, seen in this orientation, satisfies owns_edge.
+    const bool own[3] = {owns_edge(xs[1], ys[1], xs[2], ys[2]), owns_edge(xs[2], ys[2], xs[0], ys[0]),
+                         owns_edge(xs[0], ys[0], xs[1], ys[1])};
+    for (int64_t row = r0; row <= r1; ++row) {
+      const double py = row + 0.5;
+      for (int64_t col = c0; col <= c1; ++col) {
+        const double px = col + 0.5;
+        const double w0 = edge(xs[1], ys[1], xs[2], ys[2], px, py);
+        const double w1 = edge(xs[2], ys[2], xs[0], ys[0], px, py);
+        const double w2 = edge(xs[0], ys[0], xs[1], ys[1], px, py);
+        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+        if ((w0 == 0 && !own[0]) || (w1 == 0 && !own[1]) || (w2 == 0 && !own[2])) continue;
+        const size_t t = static_cast<size_t>(row * width + col);
+        if (hits[t] < 255) ++hits[t];
+        if (r.face[t] >= 0) continue;  // the first triangle keeps the texel; the overlap is counted below
+        r.face[t] = static_cast<int32_t>(f);
+        float b[3];
+        b[i0] = static_cast<float>(w0 / area);
+        b[i1] = static_cast<float>(w1 / area);
+        b[i2] = static_cast<float>(w2 / area);
+        r.bary[t] = {b[0], b[1], b[2]};
+      }
+    }
+  }
+  r.overlapping_texels = std::count_if(hits.begin(), hits.end(), [](uint8_t h) { return h > 1; });
+  return r;
+}
+
+Tensor vertex_attribute_map(const UvRaster& raster, const io::TriMesh& mesh, const Tensor& attribute, float fill) {
+  HF_CHECK(attribute.dim() == 2 && attribute.size(0) == mesh.num_vertices(),
+           "vertex_attribute_map: the attribute should be [", mesh.num_vertices(), ", C], got ", attribute.describe());
+  const int64_t C = attribute.size(1), H = raster.height, W = raster.width;
+  const std::vector<float> a = attribute.to_vector<float>();
+  Tensor out = Tensor::full({C, H, W}, fill);
+  float* o = out.data<float>();
+  for (int64_t t = 0; t < H * W; ++t) {
+    const int32_t f = raster.face[static_cast<size_t>(t)];
+    if (f < 0) continue;
+    const auto& tri = mesh.faces[static_cast<size_t>(f)];
+    const auto& b = raster.bary[static_cast<size_t>(t)];
+    for (int64_t c = 0; c < C; ++c)
+      o[c * H * W + t] = b[0] * a[static_cast<size_t>(tri[0] * C + c)] + b[1] * a[static_cast<size_t>(tri[1] * C + c)] +
+                         b[2] * a[static_cast<size_t>(tri[2] * C + c)];
+  }
+  return out;
+}
+
+Tensor coverage_mask(const UvRaster& raster) {
+  Tensor m = Tensor::zeros({raster.height, raster.width}, DType::u8);
+  uint8_t* p = m.data<uint8_t>();
+  for (size_t t = 0; t < raster.face.size(); ++t) p[t] = raster.face[t] >= 0 ? 1 : 0;
+  return m;
+}
+
+Tensor dilate_charts(const Tensor& image, const Tensor& covered, int64_t texels) {
+  HF_CHECK(image.dim() == 3 && covered.dim() == 2 && covered.size(0) == image.size(1) && covered.size(1) == image.size(2),
+           "dilate_charts: image [C, H, W] and mask [H, W] should match, got ", image.describe(), " and ",
+           covered.describe());
+  const int64_t C = image.size(0), H = image.size(1), W = image.size(2);
+  Tensor out = image.contiguous_copy();
+  float* o = out.data<float>();
+  std::vector<uint8_t> have = covered.to_vector<uint8_t>();
+  std::vector<uint8_t> next = have;
+  std::vector<double> acc(static_cast<size_t>(C));
+  for (int64_t ring = 0; ring < texels; ++ring) {
+    bool grew = false;
+    for (int64_t y = 0; y < H; ++y)
+      for (int64_t x = 0; x < W; ++x) {
+        const size_t t = static_cast<size_t>(y * W + x);
+        if (have[t]) continue;
+        std::fill(acc.begin(), acc.end(), 0.0);
+        int n = 0;
+        for (int64_t dy = -1; dy <= 1; ++dy)
+          for (int64_t dx = -1; dx <= 1; ++dx) {
+            const int64_t yy = y + dy, xx = x + dx;
+            if (yy < 0 || yy >= H || xx < 0 || xx >= W) continue;
+            const size_t s = static_cast<size_t>(yy * W + xx);
+            if (!have[s]) continue;
+            for (int64_t c = 0; c < C; ++c) acc[static_cast<size_t>(c)] += o[c * H * W + static_cast<int64_t>(s)];
+            ++n;
+          }
+        if (!n) continue;
+        for (int64_t c = 0; c < C; ++c) o[c * H * W + static_cast<int64_t>(t)] = static_cast<float>(acc[static_cast<size_t>(c)] / n);
+        next[t] = 1;
+        grew = true;
+      }
+    have = next;
+    if (!grew) break;
+  }
+  return out;
+}
+
+}  // namespace hf::data
