@@ -51,6 +51,9 @@ class H5File {
 
   void write_string(const std::string& dataset, const std::string& value);
   std::string read_string(const std::string& dataset) const;
+  // A 1-D dataset of fixed-length strings (subject ids, class names).
+  void write_strings(const std::string& dataset, const std::vector<std::string>& values);
+  std::vector<std::string> read_strings(const std::string& dataset) const;
 
   // Attributes of a group or dataset ("/" for the root).
   bool has_attr(const std::string& object, const std::string& name) const;
