@@ -1,7 +1,6 @@
 #include "framework/io/checkpoint/checkpoint.h"
 
 #include <fcntl.h>
-#include <hdf5.h>
 #include <openssl/evp.h>
 #include <unistd.h>
 
@@ -14,6 +13,7 @@
 
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
+#include "framework/io/hdf5/h5_handle.h"
 
 namespace hf::io {
 
@@ -21,49 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// HDF5 prints its own error stack on every failed call; ours names the file instead.
-void silence_hdf5() {
-  static const bool done = [] {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    return true;
-  }();
-  (void)done;
-}
-
-// An HDF5 identifier closed by the matching H5?close on scope exit.
-class H5 {
- public:
-  using Closer = herr_t (*)(hid_t);
-  H5() = default;
-  H5(hid_t id, Closer close) : id_(id), close_(close) {}
-  H5(const H5&) = delete;
-  H5& operator=(const H5&) = delete;
-  H5(H5&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  H5& operator=(H5&& o) noexcept {
-    reset();
-    id_ = o.id_;
-    close_ = o.close_;
-    o.id_ = -1;
-    return *this;
-  }
-  ~H5() { reset(); }
-  void reset() {
-    if (id_ >= 0 && close_) close_(id_);
-    id_ = -1;
-  }
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-  // Closes now and reports whether HDF5 managed to (a file's close flushes it).
-  bool close() {
-    herr_t r = (id_ >= 0 && close_) ? close_(id_) : 0;
-    id_ = -1;
-    return r >= 0;
-  }
-
- private:
-  hid_t id_ = -1;
-  Closer close_ = nullptr;
-};
+using detail::silence_hdf5;
+using H5 = detail::H5Id;
 
 // Every HDF5 access of one file goes through here, so each failure names the file and the object.
 struct File {
@@ -340,12 +299,6 @@ H5 rng_type() {
   return t;
 }
 
-void fsync_path(const fs::path& p, bool directory) {
-  int fd = ::open(p.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
 
 void write_file(const File& f, const Checkpoint& ck) {
   hid_t root = f.file.get();
@@ -394,34 +347,12 @@ ModuleState module_state(const Module& m) { return {m.named_parameters(), m.name
 
 void save_checkpoint(const fs::path& file, const Checkpoint& ck) {
   silence_hdf5();
-  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  HF_CHECK(!ec, "checkpoint ", file.string(), ": cannot create folder ", dir.string(), " (", ec.message(), ")");
-  // A hidden temp name in the same folder: rename() is then atomic, and loaders never pick it up.
-  std::string tmp_name = ".";
-  tmp_name += file.filename().string();
-  tmp_name += ".tmp.";
-  tmp_name += std::to_string(::getpid());
-  const fs::path tmp = dir / tmp_name;
-  File f{tmp, H5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose)};
-  if (!f.file.ok()) HF_FAIL("checkpoint ", file.string(), ": cannot create ", tmp.string());
-  try {
+  detail::replace_file_atomically(file, "checkpoint ", [&](const fs::path& tmp) {
+    File f{tmp, H5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose)};
+    if (!f.file.ok()) HF_FAIL("checkpoint ", file.string(), ": cannot create ", tmp.string());
     write_file(f, ck);
     if (!f.file.close()) f.fail("cannot flush the file");
-  } catch (...) {
-    f.file.reset();
-    fs::remove(tmp, ec);
-    throw;
-  }
-  fsync_path(tmp, false);
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    std::error_code ignore;
-    fs::remove(tmp, ignore);
-    HF_FAIL("checkpoint ", file.string(), ": cannot rename ", tmp.string(), " into place (", ec.message(), ")");
-  }
-  fsync_path(dir, true);
+  });
 }
 
 bool is_checkpoint_file(const fs::path& file) {

@@ -1,7 +1,6 @@
 #include "framework/io/hdf5/h5file.h"
 
 #include <fcntl.h>
-#include <hdf5.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <limits>
 
 #include "framework/core/error.h"
+#include "framework/io/hdf5/h5_handle.h"
 
 namespace hf::io {
 
@@ -16,48 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// HDF5 prints its own error stack on every failed call; ours names the file and object instead.
-void silence_hdf5() {
-  static const bool done = [] {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    return true;
-  }();
-  (void)done;
-}
-
-// An HDF5 identifier closed by the matching H5?close on scope exit.
-class Id {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Id() = default;
-  Id(hid_t id, Closer close) : id_(id), close_(close) {}
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  Id(Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  Id& operator=(Id&& o) noexcept {
-    if (this != &o) {
-      if (id_ >= 0 && close_) close_(id_);
-      id_ = o.id_;
-      close_ = o.close_;
-      o.id_ = -1;
-    }
-    return *this;
-  }
-  ~Id() {
-    if (id_ >= 0 && close_) close_(id_);
-  }
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-  bool close() {
-    const herr_t r = (id_ >= 0 && close_) ? close_(id_) : 0;
-    id_ = -1;
-    return r >= 0;
-  }
-
- private:
-  hid_t id_ = -1;
-  Closer close_ = nullptr;
-};
+using detail::silence_hdf5;
+using Id = detail::H5Id;
 
 hid_t file_type_of(DType t) {
   switch (t) {
@@ -477,11 +437,14 @@ int64_t H5File::attr_int(const std::string& object, const std::string& name) con
   return v;
 }
 
-void write_hdf5_atomically(const fs::path& file, const std::function<void(H5File&)>& fill) {
+namespace detail {
+
+void replace_file_atomically(const fs::path& file, const std::string& label,
+                             const std::function<void(const fs::path& tmp)>& write_tmp) {
   const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(dir, ec);
-  HF_CHECK(!ec, file.string(), ": cannot create folder ", dir.string(), " (", ec.message(), ")");
+  HF_CHECK(!ec, label, file.string(), ": cannot create folder ", dir.string(), " (", ec.message(), ")");
   // A hidden temp name in the same folder: rename() is then atomic, and nothing picks up the partial file.
   std::string tmp_name = ".";  // built by appends: GCC 12 warns falsely (-Wrestrict) on "." + std::string
   tmp_name += file.filename().string();
@@ -489,9 +452,7 @@ void write_hdf5_atomically(const fs::path& file, const std::function<void(H5File
   tmp_name += std::to_string(::getpid());
   const fs::path tmp = dir / tmp_name;
   try {
-    H5File f = H5File::create(tmp);
-    fill(f);
-    f.close();
+    write_tmp(tmp);
   } catch (...) {
     fs::remove(tmp, ec);
     throw;
@@ -501,9 +462,19 @@ void write_hdf5_atomically(const fs::path& file, const std::function<void(H5File
   if (ec) {
     std::error_code ignore;
     fs::remove(tmp, ignore);
-    HF_FAIL(file.string(), ": cannot rename ", tmp.string(), " into place (", ec.message(), ")");
+    HF_FAIL(label, file.string(), ": cannot rename ", tmp.string(), " into place (", ec.message(), ")");
   }
   fsync_path(dir, true);
+}
+
+}  // namespace detail
+
+void write_hdf5_atomically(const fs::path& file, const std::function<void(H5File&)>& fill) {
+  detail::replace_file_atomically(file, "", [&](const fs::path& tmp) {
+    H5File f = H5File::create(tmp);
+    fill(f);
+    f.close();
+  });
 }
 
 }  // namespace hf::io
