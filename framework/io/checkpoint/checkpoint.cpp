@@ -1,8 +1,6 @@
 #include "framework/io/checkpoint/checkpoint.h"
 
-#include <fcntl.h>
 #include <openssl/evp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstring>
