@@ -61,6 +61,21 @@ Tensor SparseMatrix::to_dense(DType dtype) const {
   return out;
 }
 
+SparseMatrix::Triplets SparseMatrix::to_triplets() const {
+  const Csr<double>& m = data_->get<double>(transposed_);
+  Triplets t;
+  t.rows.reserve(m.nonZeros());
+  t.cols.reserve(m.nonZeros());
+  t.values.reserve(m.nonZeros());
+  for (int64_t i = 0; i < m.outerSize(); ++i)
+    for (Csr<double>::InnerIterator it(m, i); it; ++it) {
+      t.rows.push_back(i);
+      t.cols.push_back(it.col());
+      t.values.push_back(it.value());
+    }
+  return t;
+}
+
 namespace {
 
 // out[b, i, :] = sum over the stored entries (i, j) of row i, in storage order, of A_ij x[b, j, :].

@@ -24,6 +24,12 @@ class SparseMatrix {
   int64_t nnz() const;  // stored entries after duplicates were summed
   SparseMatrixPtr transpose() const;
   Tensor to_dense(DType dtype = DType::f32) const;  // [rows, cols]
+  // The stored entries (float64), row by row and by increasing column within a row: what from_triplets rebuilds.
+  struct Triplets {
+    std::vector<int64_t> rows, cols;
+    std::vector<double> values;
+  };
+  Triplets to_triplets() const;
 
   struct Data;  // both orientations in both float types (defined in sparse.cpp)
   SparseMatrix(std::shared_ptr<const Data> data, bool transposed) : data_(std::move(data)), transposed_(transposed) {}

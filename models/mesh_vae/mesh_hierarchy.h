@@ -39,16 +39,28 @@ struct TemplateHierarchy {
   std::vector<int64_t> full_factors, part_factors;
   MeshHierarchy full;
   std::vector<PartMesh> parts;  // part_names() order
+  bool from_cache = false;      // read from cache_file rather than built
+  std::string cache_warning;    // why an unusable cache file was rebuilt ("" when it was fine or absent)
 };
 
-// Builds the hierarchy of a mesh (positions drive the quadrics; they never move).
-MeshHierarchy build_hierarchy(const io::TriMesh& mesh, const std::vector<int64_t>& factors);
+// Builds the hierarchy of a mesh (positions drive the quadrics; they never move). Errors name `what`.
+MeshHierarchy build_hierarchy(const io::TriMesh& mesh, const std::vector<int64_t>& factors,
+                              const std::string& what = "mesh");
+
+// The V_coarse x V_fine 0/1 matrix picking fine vertex kept[i] for coarse vertex i.
+SparseMatrixPtr selection_matrix(int64_t fine_vertices, const std::vector<int64_t>& kept);
+
+// The part sub-mesh of `part` (an index into part_names()): the template's faces whose three vertices all carry the
+// part's label, re-indexed onto `vertices` (the vertices of those faces, increasing). Vertices labelled with the part
+// that lie in no such face are left out. Errors name the part when it has no such face.
+io::TriMesh part_submesh(const data::HeadTemplate& tmpl, int32_t part, std::vector<int64_t>& vertices);
 
 // The scaled Laplacian of a triangle mesh's edge graph on `num_vertices` vertices.
 SparseMatrixPtr chebyshev_laplacian(int64_t num_vertices, const std::vector<std::array<int32_t, 3>>& faces);
 
 // The whole template's hierarchy and each part's. With a non-empty `cache_file`, reads it when it holds the same
-// template hash and factors, and otherwise builds and (atomically) writes it.
+// template hash and factors, and otherwise builds and (atomically) writes it; a cache file that cannot be read or
+// fails its checks is rebuilt with a warning on stderr (also in cache_warning), never trusted.
 TemplateHierarchy build_template_hierarchy(const data::HeadTemplate& tmpl, const std::vector<int64_t>& full_factors,
                                            const std::vector<int64_t>& part_factors,
                                            const std::filesystem::path& cache_file = {});
