@@ -124,6 +124,10 @@ Decimation qslim_decimate(const std::vector<std::array<double, 3>>& positions,
   }
 
   Decimation out;
+  // our own references: the decimater releases the status it requested when it is destroyed
+  mesh.request_vertex_status();
+  mesh.request_edge_status();
+  mesh.request_face_status();
   if (target_vertices < nv) {
     OpenMesh::Decimater::DecimaterT<DMesh> decimater(mesh);
     ModBoundaryQuadricT<DMesh>::Handle quadric;

@@ -94,8 +94,7 @@ TemplateHierarchy build_template_hierarchy(const data::HeadTemplate& tmpl, const
       }
       // keyed differently: an expected rebuild, not a warning
     } catch (const Error& e) {
-      warning = std::string("mesh-hierarchy cache ") + cache_file.string() + " is unusable (" + e.what() +
-                "); rebuilding it";
+      warning = std::string("rebuilding the unusable mesh-hierarchy cache: ") + e.what();
       std::cerr << "warning: " << warning << "\n";
     }
   }

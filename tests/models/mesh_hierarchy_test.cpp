@@ -21,6 +21,7 @@ namespace hf::mesh_vae {
 namespace {
 
 using Faces = std::vector<std::array<int32_t, 3>>;
+using test::expect_error;
 
 // An icosahedron subdivided `levels` times, projected onto the unit sphere, with a gentle bump so that quadric costs
 // differ from vertex to vertex: 10 * 4^levels + 2 vertices.
@@ -250,7 +251,9 @@ TEST(TemplateHierarchy, PartSubMeshesHaveTheirOwnHierarchies) {
     ASSERT_EQ(static_cast<int64_t>(pm.vertices.size()), pm.hierarchy.num_vertices[0]);
     for (size_t i = 0; i < pm.vertices.size(); ++i) {
       EXPECT_EQ(t.vertex_part[pm.vertices[i]], static_cast<int32_t>(p));
-      if (i) EXPECT_LT(pm.vertices[i - 1], pm.vertices[i]);
+      if (i) {
+        EXPECT_LT(pm.vertices[i - 1], pm.vertices[i]);
+      }
     }
     // every sub-mesh face is a template face, re-indexed
     for (const auto& f : pm.hierarchy.faces[0]) {
@@ -342,7 +345,7 @@ TEST_F(HierarchyCache, CorruptFilesAreRebuiltWithAWarning) {
   auto expect_rebuilt = [&](const std::string& why) {
     const TemplateHierarchy h = build_template_hierarchy(t, {4, 4}, {2, 2}, file);
     EXPECT_FALSE(h.from_cache) << why;
-    EXPECT_NE(h.cache_warning.find("rebuilding"), std::string::npos) << why << ": " << h.cache_warning;
+    EXPECT_NE(h.cache_warning.find("rebuilding the unusable"), std::string::npos) << why << ": " << h.cache_warning;
     expect_same(built.full, h.full);
     EXPECT_TRUE(build_template_hierarchy(t, {4, 4}, {2, 2}, file).from_cache) << why << ": rewritten";
     return h.cache_warning;
