@@ -1,0 +1,16 @@
+// One entry for every way a command names a template (`synth --template SPEC`, issue 5): the built-in head, an
+// ICT-FaceKit folder (either layout) or a scan-set folder whose manifest carries a template.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "datasets/template/head_template.h"
+
+namespace hf::data {
+
+// spec: "builtin" | a folder with ICT-FaceKit's files | a scan-set folder (with manifest.yaml). mask_res is the
+// resolution of the masks an ICT template is rasterised at (a scan set's masks come as stored). Anything else is an
+// hf::Error naming the spec and the three accepted forms.
+HeadTemplate load_template(const std::string& spec, int64_t mask_res = 512);
+
+}  // namespace hf::data
