@@ -266,30 +266,65 @@ struct EarChart {
   Vec3 lo{}, hi{};                // bounding box
 };
 
+// The vertex and vt indices (0-based) of the first kIctHeadPolygons `f` lines: ICT's own UV charts are the groups of
+// polygons linked by shared vt indices (read_mesh merges equal UV values, which joins charts that touch in UV).
+struct ObjPolygons {
+  std::vector<std::vector<int32_t>> v, vt;
+};
+
+ObjPolygons read_obj_polygons(const fs::path& path) {
+  std::ifstream in(path);
+  HF_CHECK(in, "ICT-FaceKit: cannot open '", path.string(), "'");
+  ObjPolygons out;
+  std::string line;
+  while (static_cast<int64_t>(out.v.size()) < kIctHeadPolygons && std::getline(in, line)) {
+    if (!is_face_line(line)) continue;
+    std::istringstream corners(line.substr(2));
+    std::string corner;
+    std::vector<int32_t> v, vt;
+    while (corners >> corner) {
+      const size_t slash = corner.find('/');
+      HF_CHECK(slash != std::string::npos, "ICT-FaceKit: '", path.string(), "': face ", out.v.size(),
+               " has a corner without a texture coordinate: '", corner, "'");
+      v.push_back(static_cast<int32_t>(std::strtol(corner.c_str(), nullptr, 10) - 1));
+      HF_CHECK(v.back() >= 0 && v.back() < kIctHeadVertices, "ICT-FaceKit: '", path.string(), "': face ", out.v.size(),
+               " uses vertex ", v.back() + 1, " (1-based), expected 1..", kIctHeadVertices);
+      vt.push_back(static_cast<int32_t>(std::strtol(corner.c_str() + slash + 1, nullptr, 10) - 1));
+    }
+    out.v.push_back(std::move(v));
+    out.vt.push_back(std::move(vt));
+  }
+  HF_CHECK(static_cast<int64_t>(out.v.size()) == kIctHeadPolygons, "ICT-FaceKit: '", path.string(), "' has ",
+           out.v.size(), " faces, expected at least ", kIctHeadPolygons);
+  return out;
+}
+
 // The two small head-and-neck UV charts that sit beside the head (the backs of the ears).
-std::vector<EarChart> find_ear_charts(const io::TriMesh& m, const Geometry& g) {
-  std::vector<int32_t> parent(m.uvs.size());
+std::vector<EarChart> find_ear_charts(const ObjPolygons& polys, const Geometry& g) {
+  int32_t nvt = 0;
+  for (const auto& vt : polys.vt)
+    for (int32_t i : vt) nvt = std::max(nvt, i + 1);
+  std::vector<int32_t> parent(static_cast<size_t>(nvt));
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int32_t a) {
     while (parent[static_cast<size_t>(a)] != a) a = parent[static_cast<size_t>(a)] = parent[static_cast<size_t>(parent[static_cast<size_t>(a)])];
     return a;
   };
-  size_t head_tris = 0;
-  for (size_t t = 0; t < m.face_uvs.size(); ++t) {
-    if (is_face_triangle(m, t)) continue;
-    ++head_tris;
-    for (int k = 1; k < 3; ++k) parent[static_cast<size_t>(find(m.face_uvs[t][0]))] = find(m.face_uvs[t][k]);
+  for (int64_t f = kIctFacePolygons; f < kIctHeadPolygons; ++f) {
+    const auto& vt = polys.vt[static_cast<size_t>(f)];
+    for (size_t k = 1; k < vt.size(); ++k) parent[static_cast<size_t>(find(vt[0]))] = find(vt[k]);
   }
-  std::vector<std::vector<size_t>> charts(m.uvs.size());
-  for (size_t t = 0; t < m.face_uvs.size(); ++t)
-    if (!is_face_triangle(m, t)) charts[static_cast<size_t>(find(m.face_uvs[t][0]))].push_back(t);
+  std::vector<std::vector<int64_t>> charts(static_cast<size_t>(nvt));
+  for (int64_t f = kIctFacePolygons; f < kIctHeadPolygons; ++f)
+    charts[static_cast<size_t>(find(polys.vt[static_cast<size_t>(f)][0]))].push_back(f);
+  const size_t head_polys = static_cast<size_t>(kIctHeadPolygons - kIctFacePolygons);
   double xmax = 0;
   for (const Vec3& q : g.p) xmax = std::max(xmax, std::abs(q[0]));
   std::vector<EarChart> ears;
-  for (const auto& tris : charts) {
-    if (tris.empty() || tris.size() * 10 > head_tris) continue;
+  for (const auto& chart : charts) {
+    if (chart.empty() || chart.size() * 10 > head_polys) continue;
     std::set<int32_t> vs;
-    for (size_t t : tris) vs.insert(m.faces[t].begin(), m.faces[t].end());
+    for (int64_t f : chart) vs.insert(polys.v[static_cast<size_t>(f)].begin(), polys.v[static_cast<size_t>(f)].end());
     EarChart e;
     e.vertices.assign(vs.begin(), vs.end());
     e.lo = e.hi = g.p[static_cast<size_t>(e.vertices[0])];
@@ -402,12 +437,12 @@ struct Labels {
   std::vector<std::pair<std::string, int32_t>> landmarks;
 };
 
-Labels label_head(const io::TriMesh& m, const Geometry& g) {
+Labels label_head(const ObjPolygons& polys, const Geometry& g) {
   const size_t V = g.p.size();
   Labels out;
   out.part.assign(V, kRestOfHead);
   // Ears: grown from the charts behind them (they span the face and head-and-neck regions).
-  const std::vector<EarChart> charts = find_ear_charts(m, g);
+  const std::vector<EarChart> charts = find_ear_charts(polys, g);
   std::vector<uint8_t> ear(V, 0);
   for (const EarChart& e : charts)
     for (int32_t v : grow_ear(g, e)) ear[static_cast<size_t>(v)] = 1;
@@ -589,7 +624,7 @@ HeadTemplate ict_facekit_template(const fs::path& dir, int64_t mask_res) {
   }
   g.lm = read_landmarks(dir / "vertex_indices.json");
 
-  Labels labels = label_head(t.mesh, g);
+  Labels labels = label_head(read_obj_polygons(mesh_path), g);
   t.vertex_part = std::move(labels.part);
   t.landmarks = std::move(labels.landmarks);
   t.masks = rasterise_masks(t.mesh, labels, mask_res);

@@ -156,7 +156,9 @@ TEST(IctTemplate, PartsAreNonEmptyAndConnected) {
     } else {
       // A paired part is one piece or one piece per side (the subject's right at x < 0, the left at x > 0).
       ASSERT_LE(comps.size(), 2u) << name;
-      if (comps.size() == 2) EXPECT_LT(comps[0].second * comps[1].second, 0) << name;
+      if (comps.size() == 2) {
+        EXPECT_LT(comps[0].second * comps[1].second, 0) << name;
+      }
     }
   }
   // The face parts lie on the face region; the ears span both regions; the head and neck are mostly rest_of_head.
@@ -201,7 +203,9 @@ TEST(IctTemplate, MasksAreSubsetsOfTheSkin) {
   for (int64_t c = 0; c < 5; ++c)
     for (int64_t i = 0; i < n; ++i) {
       count[static_cast<size_t>(c)] += m[c * n + i];
-      if (c > 0 && m[c * n + i]) ASSERT_EQ(m[i], 1) << mask_names()[static_cast<size_t>(c)] << " outside the skin";
+      if (c > 0 && m[c * n + i]) {
+        ASSERT_EQ(m[i], 1) << mask_names()[static_cast<size_t>(c)] << " outside the skin";
+      }
     }
   for (int64_t c = 1; c < 5; ++c) {
     EXPECT_GT(count[static_cast<size_t>(c)], n / 400) << mask_names()[static_cast<size_t>(c)];
