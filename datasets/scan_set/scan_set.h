@@ -43,6 +43,9 @@ namespace hf::data {
 inline constexpr const char* kScanSetFormat = "headforge-scan-set";
 inline constexpr int kScanSetVersion = 1;
 
+// Centimetres per mesh unit for the manifest's `units` (cm, mm or m); hf::Error for anything else.
+double cm_per_unit(const std::string& units);
+
 // The maps a subject may have; C, S and N are required.
 const std::vector<std::string>& map_names();  // C S N M displacement
 
@@ -55,6 +58,12 @@ struct SubjectRecord {
   std::vector<std::pair<double, std::filesystem::path>> C_alpha;  // alpha -> relative path, increasing alpha
 };
 
+// Where the template's files lie, relative to the scan-set folder (manifest `template:` keys).
+struct TemplateFiles {
+  std::filesystem::path mesh, parts, identity_basis;         // identity_basis empty when there is none
+  std::vector<std::pair<std::string, std::filesystem::path>> masks;  // mask_names() order
+};
+
 struct ScanSet {
   std::filesystem::path root;  // the folder
   std::string name;
@@ -62,6 +71,7 @@ struct ScanSet {
   bool synthetic = false;
   std::string attribution;
   HeadTemplate tmpl;
+  TemplateFiles template_files;  // filled by read_scan_set and write_template_files; written by write_manifest
   std::vector<std::pair<std::string, std::vector<std::string>>> classes;  // label -> class names
   std::vector<double> alphas;
   std::vector<SubjectRecord> subjects;
