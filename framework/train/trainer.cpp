@@ -219,6 +219,7 @@ io::Checkpoint Trainer::capture() const {
 }
 
 fs::path Trainer::write_checkpoint() {
+  before_checkpoint();
   const fs::path file = dir_.checkpoint(step_);
   io::save_checkpoint(file, capture());
   dir_.update_latest(file);

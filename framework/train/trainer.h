@@ -86,6 +86,9 @@ class Trainer {
   // A grid of the current model's samples, [C, H, W] sRGB-encoded in [0, 1], written beside every checkpoint
   // as samples-<kimg>.png (kimg = thousands of images seen); undefined when the stage has no images to show.
   virtual Tensor sample_grid() { return Tensor(); }
+  // Called before every checkpoint is captured: a stage refreshes state derived from the model there (the
+  // geometry stage's per-class latent statistics).
+  virtual void before_checkpoint() {}
 
   // hf::Error "step N: loss 'NAME' is nan" unless the (one-element) loss is finite.
   void check_loss(const std::string& name, const Tensor& loss) const;

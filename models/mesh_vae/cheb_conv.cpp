@@ -1,0 +1,65 @@
+// ChebConv: the Chebyshev recurrence with one sparse product per hop (spec §2.1).
+#include "models/mesh_vae/cheb_conv.h"
+
+#include <sstream>
+#include <utility>
+
+#include "framework/core/error.h"
+#include "framework/nn/init.h"
+#include "framework/ops/arith.h"
+#include "framework/ops/matmul.h"
+
+namespace hf::mesh_vae {
+
+namespace {
+
+// A named container so the weights get PyTorch Geometric's dotted names `lins.<k>.weight`.
+class LinearList : public Module {};
+
+}  // namespace
+
+ChebConv::ChebConv(SparseMatrixPtr L, int64_t in, int64_t out, int64_t k, Generator& gen, DType dtype)
+    : in_channels(in), out_channels(out), K(k), laplacian(std::move(L)) {
+  HF_CHECK(laplacian != nullptr, "ChebConv: the Laplacian is null");
+  HF_CHECK(laplacian->rows() == laplacian->cols(), "ChebConv: the Laplacian must be square, got ",
+           laplacian->rows(), " x ", laplacian->cols());
+  HF_CHECK(in > 0 && out > 0, "ChebConv: in_channels and out_channels must be positive, got ", in, " and ", out);
+  HF_CHECK(k >= 1, "ChebConv: K (the number of Chebyshev terms) must be >= 1, got ", k);
+  auto lins = register_module("lins", std::make_shared<LinearList>());
+  for (int64_t i = 0; i < k; ++i) {
+    auto lin = std::make_shared<LinearList>();
+    Tensor w = Tensor::empty({out, in}, dtype);
+    init::xavier_uniform_(w, gen);
+    weights.push_back(lin->register_parameter("weight", w));
+    lins->register_module(std::to_string(i), lin);
+  }
+  bias = register_parameter("bias", Tensor::zeros({out}, dtype));
+}
+
+Tensor ChebConv::forward(const Tensor& x) const {
+  HF_CHECK(x.defined(), describe(), ": undefined input");
+  HF_CHECK((x.dim() == 2 || x.dim() == 3) && x.size(-1) == in_channels && x.size(-2) == laplacian->rows(),
+           describe(), ": input ", x.describe(), " must be [V, ", in_channels, "] or [B, V, ", in_channels,
+           "] with V = ", laplacian->rows());
+  Tensor t_prev = x;
+  Tensor y = linear(x, weights[0]);
+  if (K > 1) {
+    Tensor t_cur = spmm(laplacian, x);
+    y = y + linear(t_cur, weights[1]);
+    for (int64_t k = 2; k < K; ++k) {
+      Tensor t_next = 2.0 * spmm(laplacian, t_cur) - t_prev;
+      y = y + linear(t_next, weights[static_cast<size_t>(k)]);
+      t_prev = t_cur;
+      t_cur = t_next;
+    }
+  }
+  return y + bias;
+}
+
+std::string ChebConv::describe() const {
+  std::ostringstream s;
+  s << "ChebConv(" << in_channels << " -> " << out_channels << ", K=" << K << ", V=" << laplacian->rows() << ")";
+  return s.str();
+}
+
+}  // namespace hf::mesh_vae
