@@ -170,7 +170,7 @@ TEST_F(ScanSetTest, NpyRoundTripAndRefusals) {
   EXPECT_EQ(read_npy_f32(dir_ / "v.npy").to_vector<float>(), v.to_vector<float>());
   // A float64 array (as NumPy writes it by default) is refused by name.
   std::string h = "{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }";
-  h.append(64 - 10 - h.size() - 1, ' ');
+  h.append((64 - (10 + h.size() + 1) % 64) % 64, ' ');
   h += '\n';
   std::ofstream(dir_ / "d.npy", std::ios::binary) << std::string("\x93NUMPY\x01\x00", 8) << static_cast<char>(h.size())
                                                   << '\0' << h << std::string(8, '\0');
