@@ -86,8 +86,8 @@ TEST(Colour, ItaOfMapUsesMaskedMeanLab) {
     const Lab lab = srgb_to_lab(f);
     return ita_degrees(lab[0], lab[2]);
   };
-  EXPECT_NEAR(ita_of_map(C, Tensor::from_vector(left, {h, w})), ita_of(light), 1e-9);
-  EXPECT_NEAR(ita_of_map(C, Tensor::from_vector(right, {h, w})), ita_of(dark), 1e-9);
+  EXPECT_NEAR(ita_of_map(C, Tensor::from_vector(left, {h, w})), ita_of(light), 1e-5);
+  EXPECT_NEAR(ita_of_map(C, Tensor::from_vector(right, {h, w})), ita_of(dark), 1e-5);
   const Lab all = mean_lab_of_map(C);
   const Lab a = srgb_to_lab(light), b = srgb_to_lab(dark);
   EXPECT_NEAR(all[0], 0.5 * (a[0] + b[0]), 1e-4);

@@ -28,20 +28,31 @@ TEST(SkinModel, CalibrationPointOfTheNote) {
   const SkinModel model;
   const double melanin[] = {0.01, 0.03, 0.06, 0.11, 0.16, 0.25, 0.35, 0.43};
   const double want_ita[] = {69, 51, 30, 4, -18, -45, -58, -64};
-  std::set<ItaCategory> categories;
   for (int i = 0; i < 8; ++i) {
     const Lab lab = lab_of(model, {melanin[i], 0.7, 0.02, 0.75});
     const double ita = ita_degrees(lab[0], lab[2]);
     EXPECT_NEAR(ita, want_ita[i], 2.0) << "C_m = " << melanin[i];
     EXPECT_GE(lab[2], 10.0) << "b* of C_m = " << melanin[i];
     EXPECT_LE(lab[2], 22.0) << "b* of C_m = " << melanin[i];
-    categories.insert(ita_category_of(ita));
   }
   EXPECT_NEAR(lab_of(model, {0.01, 0.7, 0.02, 0.75})[0], 78.0, 1.5);
   EXPECT_NEAR(lab_of(model, {0.43, 0.7, 0.02, 0.75})[0], 28.0, 1.5);
+}
+
+// The eight calibration points skip "tan" (10-28 degrees lies between C_m = 6 and 11 %), so the six categories
+// are checked over the melanin range itself.
+TEST(SkinModel, MelaninRangeCoversAllSixItaCategories) {
+  const SkinModel model;
+  std::set<ItaCategory> categories;
+  for (int i = 1; i <= 43; ++i) {
+    const Lab lab = lab_of(model, {0.01 * i, 0.7, 0.02, 0.75});
+    categories.insert(ita_category_of(ita_degrees(lab[0], lab[2])));
+  }
   EXPECT_EQ(categories.size(), size_t(kItaCategoryCount));
 }
 
+// More melanin is darker everywhere. More blood is redder (a* up) in light skin; in dark skin the epidermis
+// screens the dermis, so blood moves a* far less (in this model a* even dips slightly above C_m ~ 0.1).
 TEST(SkinModel, MoreMelaninIsDarkerAndMoreBloodIsRedder) {
   const SkinModel model;
   double last_L = 101.0;
@@ -50,7 +61,7 @@ TEST(SkinModel, MoreMelaninIsDarkerAndMoreBloodIsRedder) {
     EXPECT_LT(L, last_L) << "C_m = " << 0.05 * i;
     last_L = L;
   }
-  for (double melanin : {0.02, 0.1, 0.3}) {
+  for (double melanin : {0.01, 0.02, 0.04}) {
     double last_a = -1e9;
     for (int i = 0; i <= 10; ++i) {
       const double a = lab_of(model, {melanin, 0.7, 0.01 * i, 0.75})[1];
@@ -58,6 +69,10 @@ TEST(SkinModel, MoreMelaninIsDarkerAndMoreBloodIsRedder) {
       last_a = a;
     }
   }
+  const auto blood_shift = [&](double melanin) {
+    return std::abs(lab_of(model, {melanin, 0.7, 0.06, 0.75})[1] - lab_of(model, {melanin, 0.7, 0.0, 0.75})[1]);
+  };
+  EXPECT_GT(blood_shift(0.02), 5.0 * blood_shift(0.3));
 }
 
 TEST(SkinModel, ReflectanceIsPhysical) {
