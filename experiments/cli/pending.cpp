@@ -19,7 +19,6 @@ constexpr PendingVerb kPending[] = {
     {"synth", "Make a synthetic scan set (the embedded default)", "issue 5 (scan sets)"},
     {"import", "Loose files of one real scan (mesh + maps) -> a one-subject scan set with its manifest",
      "issue 5 (scan sets)"},
-    {"prepare", "Scan set -> HDF5 dataset (maps, masks, split); --check validates only", "issue 5 (scan sets)"},
     {"encode", "A mesh -> its geometry latent z_g (per part) under a trained geometry model",
      "issue 6 (the geometry generator)"},
     {"generate", "Generate heads (geometry, then textures) from a trained pipeline",
