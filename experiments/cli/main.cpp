@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
     hf::cli::register_demo(app);
     hf::cli::register_train(app);
     hf::cli::register_info(app);
+    hf::cli::register_synth(app);
     hf::cli::register_pending(app);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,7 +16,6 @@ struct PendingVerb {
 };
 
 constexpr PendingVerb kPending[] = {
-    {"synth", "Make a synthetic scan set (the embedded default)", "issue 5 (scan sets)"},
     {"import", "Loose files of one real scan (mesh + maps) -> a one-subject scan set with its manifest",
      "issue 5 (scan sets)"},
     {"prepare", "Scan set -> HDF5 dataset (maps, masks, split); --check validates only", "issue 5 (scan sets)"},

@@ -7,6 +7,7 @@ namespace hf::cli {
 void register_demo(CLI::App& app);
 void register_train(CLI::App& app);
 void register_info(CLI::App& app);
+void register_synth(CLI::App& app);
 void register_pending(CLI::App& app);  // the verbs whose issue has not landed yet (pending.cpp)
 
 // The exit code a verb's callback asks for (main returns it; 0 unless set). Errors are thrown, not set.
