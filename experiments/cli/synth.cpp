@@ -1,15 +1,18 @@
 // headforge synth --out DIR --subjects N --res R --seed S [--template builtin|PATH] [--alphas LIST]: a synthetic
 // biophysical scan set (issue 5; datasets/synth/synth.h). Progress on stderr; a summary line on stdout.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
+#include "datasets/skin/colour.h"
 #include "datasets/synth/synth.h"
 #include "datasets/template/load_template.h"
 #include "experiments/cli/verbs.h"
 #include "framework/core/error.h"
+#include "framework/io/image/image.h"
 
 namespace hf::cli {
 
@@ -20,6 +23,7 @@ struct SynthCliOptions {
   std::string out;
   std::string alphas;  // comma-separated; empty = the default family
   bool quiet = false;
+  bool ita_table = false;
 };
 
 std::vector<double> parse_alphas(const std::string& text) {
@@ -43,6 +47,21 @@ std::vector<double> parse_alphas(const std::string& text) {
   return out;
 }
 
+// One line per subject: id, labels, and the ITA of its C over the template's skin mask (spec §9.3).
+void print_ita_table(const data::ScanSet& set, int64_t res) {
+  const Tensor masks = data::masks_at(set.tmpl, res);
+  Tensor skin = Tensor::empty({res, res}, DType::u8);
+  std::copy_n(masks.data<uint8_t>(), res * res, skin.data<uint8_t>());
+  std::printf("%-8s %-6s %-7s %-9s %8s  %s\n", "id", "age", "gender", "ethnicity", "ITA", "category");
+  for (const data::SubjectRecord& s : set.subjects) {
+    io::ImageReadOptions ro;
+    ro.file = ro.tensor = io::ColorEncoding::srgb;
+    const double ita = data::ita_of_map(io::read_image(set.resolve(s.maps.at("C")), ro), skin);
+    std::printf("%-8s %-6s %-7s %-9s %8.1f  %s\n", s.id.c_str(), s.labels[0].second.c_str(), s.labels[1].second.c_str(),
+                s.labels[2].second.c_str(), ita, data::ita_category(ita).c_str());
+  }
+}
+
 void run_synth(SynthCliOptions& o) {
   if (!o.alphas.empty()) o.synth.alphas = parse_alphas(o.alphas);
   data::validate_synth_options(o.synth);
@@ -57,6 +76,7 @@ void run_synth(SynthCliOptions& o) {
   std::cout << "synth: wrote " << set.subjects.size() << " subjects at " << o.synth.res << "x" << o.synth.res
             << " on template '" << tmpl.name << "' (" << tmpl.num_vertices() << " vertices) to " << o.out << " in "
             << seconds << " s\n";
+  if (o.ita_table) print_ita_table(set, o.synth.res);
 }
 
 }  // namespace
@@ -78,6 +98,7 @@ void register_synth(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--name", o->synth.name, "The scan set's name (default synthetic-<template>)");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");
+  sub->add_flag("--ita-table", o->ita_table, "Print each subject's labels and the ITA of its C over the skin mask");
   sub->callback([o] { run_synth(*o); });
 }
 
