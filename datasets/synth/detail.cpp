@@ -77,16 +77,16 @@ DetailMaps make_detail(const UvFields& f, const SubjectLabels& labels, const Ski
       const double dx = (p[0] - f.midline_x) / (0.45 * fs);
       const double along = 0.4 + 0.6 * noise::value3(p[0] / (0.25 * fs), p[1] / line_spacing, p[2] / (0.25 * fs), s_line);
       const double lines = groove(2 * kPi * (p[1] - eye_y) / line_spacing, 6) * along * std::exp(-0.5 * dx * dx);
-      h -= 0.03 * age * lines * f.forehead[t] * (1.0 - f.eyebrows[t]);
+      h -= 0.05 * age * lines * f.forehead[t] * (1.0 - f.eyebrows[t]);
       // Crow's feet: lines fanning out from each outer eye corner.
       if (f.crows_feet[t] > 0.01) {
         const bool right_side = (p[0] >= f.midline_x) == (f.eye_outer_right[0] >= f.midline_x);
         const auto& c = right_side ? f.eye_outer_right : f.eye_outer_left;
         const double theta = std::atan2(p[1] - c[1], std::abs(p[0] - c[0]) + 1e-6);
-        h -= 0.025 * age * groove(fan_lines * theta, 8) * f.crows_feet[t];
+        h -= 0.04 * age * groove(fan_lines * theta, 8) * f.crows_feet[t];
       }
       // Nasolabial folds: one deep groove each side.
-      h -= 0.08 * age * f.nasolabial[t];
+      h -= 0.12 * age * f.nasolabial[t];
     }
     // Stubble: tiny bumps of the hair stubs in the beard area.
     double stubble = 0;

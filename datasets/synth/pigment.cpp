@@ -76,7 +76,7 @@ SkinTone sample_skin_tone(const SkinModel& model, const SubjectLabels& labels, G
   constexpr double kFreckleByGroup[6] = {0.9, 0.6, 0.3, 0.12, 0.04, 0.0};
   t.freckles = gen.uniform() < 0.6 ? kFreckleByGroup[e] * (0.4 + 0.6 * gen.uniform()) : 0.0;
   t.blush = lerp(0.006, 0.02, gen.uniform());
-  t.lip_blood = lerp(0.035, 0.06, gen.uniform());
+  t.lip_blood = lerp(0.05, 0.075, gen.uniform());
   t.beard = labels.gender == 1 ? lerp(0.3, 1.0, gen.uniform()) : 0.0;
   // Eyebrow hair: dark unless a light-group subject draws light hair.
   const bool light_hair = e <= 1 && gen.uniform() < 0.4;
@@ -157,6 +157,35 @@ ChromophoreMaps paint_chromophores(const UvFields& f, const SubjectLabels& label
     ch[t] = static_cast<float>(std::clamp(blood, 0.0, kBloodMax));
   }
   return m;
+}
+
+ChromophoreMaps paint_to_target_ita(const UvFields& f, const SubjectLabels& labels, SkinTone& tone, uint64_t seed,
+                                    Generator& gen, const SkinModel& model, const SkinLut& lut, double* ita_out) {
+  Tensor skin = Tensor::empty({f.res, f.res}, DType::u8);
+  std::copy_n(f.masks.data<uint8_t>(), f.texels(), skin.data<uint8_t>());
+  // Local slope of ITA in log melanin, from the plain skin's colour.
+  auto plain_ita = [&](double cm) {
+    Chromophores c = tone.plain;
+    c.melanin = cm;
+    const Lab lab = linear_srgb_to_lab(model.linear_rgb(c));
+    return ita_degrees(lab[0], lab[2]);
+  };
+  const double h = std::log(1.05);
+  double slope = (plain_ita(tone.plain.melanin * 1.05) - plain_ita(tone.plain.melanin / 1.05)) / (2 * h);
+  if (!(slope < -1.0)) slope = -1.0;  // ITA always falls with melanin; guard a flat end of the range
+  const Generator start = gen;
+  ChromophoreMaps maps;
+  double ita = 0;
+  for (int step = 0;; ++step) {
+    gen = start;
+    maps = paint_chromophores(f, labels, tone, seed, gen);
+    ita = ita_of_map(lut.render_srgb(maps.melanin, maps.eumelanin, maps.blood, tone.plain.oxygenation), skin);
+    if (std::abs(ita - tone.target_ita) <= 0.25 || step == 4) break;
+    const double x = std::log(tone.plain.melanin) + (tone.target_ita - ita) / slope;
+    tone.plain.melanin = std::clamp(std::exp(x), 0.002, 0.6);
+  }
+  if (ita_out) *ita_out = ita;
+  return maps;
 }
 
 }  // namespace hf::data

@@ -45,6 +45,13 @@ struct ChromophoreMaps {
 ChromophoreMaps paint_chromophores(const UvFields& fields, const SubjectLabels& labels, const SkinTone& tone,
                                    uint64_t seed, Generator& gen);
 
+// Paints the maps, then adjusts the plain melanin (Newton steps in log C_m, at most 4) until the ITA of the
+// rendered C over the skin mask is within 0.25 degrees of tone.target_ita, so that features (freckles, beard,
+// blush) do not move a subject out of its group's band. `gen` ends in the same state whatever the steps. The
+// adjusted melanin is written back to tone.plain.melanin; the map's ITA to *ita when given.
+ChromophoreMaps paint_to_target_ita(const UvFields& fields, const SubjectLabels& labels, SkinTone& tone, uint64_t seed,
+                                    Generator& gen, const SkinModel& model, const SkinLut& lut, double* ita = nullptr);
+
 // M = m_map(maps.melanin, maps.blood, maps.eumelanin) (skin_model.h's normalisation).
 
 }  // namespace hf::data

@@ -88,8 +88,8 @@ SubjectRecord make_subject(const Shared& sh, const SynthOptions& o, const Subjec
   io::write_obj(dir / rec.mesh, mesh);
 
   // Skin: chromophores -> C, M and the alpha family.
-  const SkinTone tone = sample_skin_tone(sh.skin, labels, gen);
-  const ChromophoreMaps chrom = paint_chromophores(sh.fields, labels, tone, noise_seed, gen);
+  SkinTone tone = sample_skin_tone(sh.skin, labels, gen);
+  const ChromophoreMaps chrom = paint_to_target_ita(sh.fields, labels, tone, noise_seed, gen, sh.skin, sh.lut);
   io::ImageWriteOptions colour;
   colour.tensor = io::ColorEncoding::srgb;
   colour.file = io::ColorEncoding::srgb;

@@ -463,7 +463,7 @@ TEST_F(SynthSet, FortySubjectsCoverAllSixItaCategories) {
     in_own_band += ita_category(ita) == ita_category(0.5 * (band[0] + band[1]));
   }
   EXPECT_EQ(seen.size(), 6u);
-  EXPECT_GE(in_own_band, 34);  // most subjects land in their group's category despite freckles, beard and moles
+  EXPECT_EQ(in_own_band, 40);  // each subject lands in its group's category (its melanin is calibrated to its target ITA)
 }
 
 TEST_F(SynthSet, RefusesBadOptionsAndLeavesNothingBehind) {
