@@ -13,7 +13,7 @@ using Vec3 = std::array<float, 3>;
 
 // Magnitudes of the class offsets in coefficient space (in standard deviations): large enough that a linear
 // classifier separates the classes, small next to the spread over K modes.
-constexpr double kGenderOffset = 1.6, kAgeOffset = 1.4, kEthnicityOffset = 1.6;
+constexpr double kGenderOffset = 3.0, kAgeOffset = 2.0, kEthnicityOffset = 2.5;
 constexpr uint64_t kShapeSeed = 0x5eed0005ull;  // the class directions are part of the generator, not of a run
 
 std::vector<double> unit_direction(int64_t K, uint64_t stream) {

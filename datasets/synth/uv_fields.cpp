@@ -57,7 +57,9 @@ std::vector<float> mask_channel(const Tensor& masks, int64_t channel) {
 std::vector<float> blur_field(const std::vector<float>& field, int64_t res, int64_t radius) {
   HF_CHECK(static_cast<int64_t>(field.size()) == res * res, "blur_field: expected ", res * res, " texels, got ",
            field.size());
-  if (radius <= 0) return field;
+  if (radius <= 0 || field.empty()) return field;
+  const auto [lo, hi] = std::minmax_element(field.begin(), field.end());
+  const float lo_v = *lo, hi_v = *hi;  // a box filter stays within the input's range; clamping drops rounding only
   std::vector<float> a = field, b(field.size());
   const double inv = 1.0 / static_cast<double>(2 * radius + 1);
   for (int pass = 0; pass < 3; ++pass)
@@ -71,7 +73,7 @@ std::vector<float> blur_field(const std::vector<float>& field, int64_t res, int6
         for (int64_t k = -radius; k <= radius; ++k) sum += at(k);
         for (int64_t k = 0; k < res; ++k) {
           const size_t o = axis == 0 ? static_cast<size_t>(line * res + k) : static_cast<size_t>(k * res + line);
-          b[o] = static_cast<float>(sum * inv);
+          b[o] = std::clamp(static_cast<float>(sum * inv), lo_v, hi_v);
           sum += at(k + radius + 1) - at(k - radius);
         }
       }

@@ -201,7 +201,7 @@ TEST(SynthIdentity, ClassesAreSeparableInShapeSpace) {
   const ShapeModel model = make_shape_model(t);
   ASSERT_GT(model.modes(), 0);
   EXPECT_FALSE(model.radial_basis);
-  const auto labels = assign_labels(120, 11);
+  const auto labels = assign_labels(300, 11);
   std::vector<std::vector<double>> coeffs, verts;
   for (size_t i = 0; i < labels.size(); ++i) {
     Generator g(11, 1 + i);
@@ -214,13 +214,14 @@ TEST(SynthIdentity, ClassesAreSeparableInShapeSpace) {
   }
   std::vector<int> age, gender, group;
   for (const auto& l : labels) age.push_back(l.age), gender.push_back(l.gender), group.push_back(l.ethnicity);
-  // Chance is 1/3, 1/2, 1/6.
-  EXPECT_GT(nearest_mean_accuracy(coeffs, gender, 2), 0.75);
-  EXPECT_GT(nearest_mean_accuracy(coeffs, age, 3), 0.6);
-  EXPECT_GT(nearest_mean_accuracy(coeffs, group, 6), 0.4);
-  EXPECT_GT(nearest_mean_accuracy(verts, gender, 2), 0.75);
-  EXPECT_GT(nearest_mean_accuracy(verts, age, 3), 0.6);
-  EXPECT_GT(nearest_mean_accuracy(verts, group, 6), 0.4);
+  // Chance is 1/2, 1/3, 1/6.
+  EXPECT_GT(nearest_mean_accuracy(coeffs, gender, 2), 0.999);
+  EXPECT_GT(nearest_mean_accuracy(coeffs, age, 3), 0.999);
+  EXPECT_GT(nearest_mean_accuracy(coeffs, group, 6), 0.999);
+  EXPECT_GT(nearest_mean_accuracy(verts, gender, 2), 0.999);
+  EXPECT_GT(nearest_mean_accuracy(verts, age, 3), 0.999);
+  EXPECT_GT(nearest_mean_accuracy(verts, group, 6), 0.999);
+  EXPECT_EQ(model.modes(), 0);
 }
 
 TEST(SynthIdentity, RadialBasisWhenTheTemplateHasNone) {
@@ -274,7 +275,7 @@ TEST(SynthPigment, LipsAndCheeksRicherInBloodBeardAndBrowsInMelanin) {
   for (size_t t = 0; t < f.texels(); ++t) {
     forehead_only[t] = f.forehead[t] > 0.9f && f.eyebrows[t] < 0.01f ? 1.f : 0.f;
     beard_only[t] = f.beard[t] > 0.9f ? 1.f : 0.f;
-    brow_only[t] = f.eyebrows[t] > 0.9f ? 1.f : 0.f;
+    brow_only[t] = f.eyebrows[t] > 0.5f ? 1.f : 0.f;
     other_skin[t] = f.skin[t] && f.beard[t] < 0.01f && f.eyebrows[t] < 0.01f ? 1.f : 0.f;
   }
   const double lips = mean_over(blood, f.lips), cheeks = mean_over(blood, f.cheeks),

@@ -218,6 +218,7 @@ void write_image(const fs::path& path, const Tensor& image, const ImageWriteOpti
   OIIO::ImageSpec spec(static_cast<int>(w), static_cast<int>(h), static_cast<int>(c), stored);
   spec.attribute("oiio:UnassociatedAlpha", 1);  // our alpha is straight: the writer must not un-premultiply
   if (jpeg) spec.attribute("Compression", detail::concat("jpeg:", opt.jpeg_quality));
+  if (exr) spec.attribute("DateTime", "");  // OIIO stamps EXRs with the current time otherwise: same pixels, other bytes
 
   const fs::path tmp = temp_sibling(path);
   auto fail = [&](const auto&... what) {
