@@ -1,0 +1,291 @@
+// Software rasteriser (see rasterizer.h): edge functions with the top-left rule, perspective-correct barycentrics
+// (interpolating attributes / w), a z-buffer per row band; Lambert shading as in any textbook (e.g. Shirley &
+// Marschner, Fundamentals of Computer Graphics, ch. 8-10).
+#include "render/rasterizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "framework/core/error.h"
+#include "framework/core/threads.h"
+#include "framework/io/image/image.h"
+
+namespace hf::render {
+
+namespace {
+
+inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline float dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+inline Vec3 normalized(const Vec3& a) {
+  const float n = std::sqrt(dot(a, a));
+  return n > 0.f ? Vec3{a[0] / n, a[1] / n, a[2] / n} : a;
+}
+
+// Camera basis: right, up, back (the camera looks along -back).
+struct View {
+  Vec3 eye, right, up, back;
+  float focal;  // cot(fov/2): NDC y per unit of y/z
+};
+
+View make_view(const Camera& c) {
+  View v;
+  v.eye = c.eye;
+  v.back = normalized(sub(c.eye, c.target));
+  HF_CHECK(dot(v.back, v.back) > 0.f, "render camera: eye and target coincide at (", c.eye[0], ", ", c.eye[1], ", ",
+           c.eye[2], ")");
+  v.right = normalized(cross(c.up, v.back));
+  HF_CHECK(dot(v.right, v.right) > 0.f, "render camera: the up vector is parallel to the viewing direction");
+  v.up = cross(v.back, v.right);
+  HF_CHECK(c.fov_y_degrees > 0.f && c.fov_y_degrees < 179.f, "render camera: fov_y_degrees must be in (0, 179), got ",
+           c.fov_y_degrees);
+  v.focal = 1.f / std::tan(c.fov_y_degrees * 0.5f * static_cast<float>(M_PI) / 180.f);
+  return v;
+}
+
+inline double edge(double ax, double ay, double bx, double by, double px, double py) {
+  return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+}
+// Top-left rule in pixel space (x right, y down) for a triangle whose interior has positive edge functions.
+inline bool owns_edge(double ax, double ay, double bx, double by) {
+  const double dx = bx - ax, dy = by - ay;
+  return (dy < 0) || (dy == 0 && dx > 0);
+}
+
+constexpr int64_t kBandRows = 8;  // rows per parallel work item
+
+}  // namespace
+
+Camera orbit_camera(const Vec3& target, float distance, float yaw_degrees, float pitch_degrees, float fov_y_degrees) {
+  const float yaw = yaw_degrees * static_cast<float>(M_PI) / 180.f, pitch = pitch_degrees * static_cast<float>(M_PI) / 180.f;
+  Camera c;
+  c.target = target;
+  c.eye = {target[0] + distance * std::cos(pitch) * std::sin(yaw), target[1] + distance * std::sin(pitch),
+           target[2] + distance * std::cos(pitch) * std::cos(yaw)};
+  c.fov_y_degrees = fov_y_degrees;
+  return c;
+}
+
+int64_t Fragments::covered_pixels() const {
+  return std::count_if(face.begin(), face.end(), [](int32_t f) { return f >= 0; });
+}
+
+Fragments rasterize(const io::TriMesh& mesh, const Camera& camera, int64_t width, int64_t height) {
+  HF_CHECK(width > 0 && height > 0, "render: image size must be positive, got ", width, "x", height);
+  io::validate_mesh(mesh, "render mesh");
+  const View view = make_view(camera);
+  const double aspect = static_cast<double>(width) / static_cast<double>(height);
+  // Project every vertex: screen x, y (pixels), view depth z (> 0 in front of the camera).
+  const int64_t V = mesh.num_vertices(), F = mesh.num_faces();
+  std::vector<double> sx(static_cast<size_t>(V)), sy(static_cast<size_t>(V)), sz(static_cast<size_t>(V));
+  for (int64_t i = 0; i < V; ++i) {
+    const Vec3 d = sub(mesh.positions[static_cast<size_t>(i)], view.eye);
+    const double x = dot(d, view.right), y = dot(d, view.up), z = -dot(d, view.back);
+    sz[static_cast<size_t>(i)] = z;
+    const double zz = std::max(z, 1e-12);
+    sx[static_cast<size_t>(i)] = (x * view.focal / (zz * aspect) + 1.0) * 0.5 * width;
+    sy[static_cast<size_t>(i)] = (1.0 - y * view.focal / zz) * 0.5 * height;
+  }
+  // Bin the triangles by row band (serially, in face order, so each band sees its triangles in index order).
+  const int64_t bands = (height + kBandRows - 1) / kBandRows;
+  std::vector<std::vector<int32_t>> band_faces(static_cast<size_t>(bands));
+  for (int64_t f = 0; f < F; ++f) {
+    const auto& t = mesh.faces[static_cast<size_t>(f)];
+    bool in_front = true;
+    double y0 = std::numeric_limits<double>::infinity(), y1 = -y0;
+    for (int k = 0; k < 3; ++k) {
+      in_front = in_front && sz[static_cast<size_t>(t[k])] > camera.near_plane;
+      y0 = std::min(y0, sy[static_cast<size_t>(t[k])]);
+      y1 = std::max(y1, sy[static_cast<size_t>(t[k])]);
+    }
+    if (!in_front) continue;
+    const int64_t r0 = std::max<int64_t>(0, static_cast<int64_t>(std::floor(y0 - 0.5)));
+    const int64_t r1 = std::min<int64_t>(height - 1, static_cast<int64_t>(std::ceil(y1 - 0.5)));
+    for (int64_t b = r0 / kBandRows; r0 <= r1 && b <= r1 / kBandRows; ++b)
+      band_faces[static_cast<size_t>(b)].push_back(static_cast<int32_t>(f));
+  }
+  Fragments out;
+  out.width = width;
+  out.height = height;
+  const size_t n = static_cast<size_t>(width * height);
+  out.face.assign(n, -1);
+  out.bary.assign(n, {0.f, 0.f, 0.f});
+  out.depth.assign(n, std::numeric_limits<float>::infinity());
+  parallel_for(bands, [&](int64_t b) {
+    const int64_t row_lo = b * kBandRows, row_hi = std::min(height, row_lo + kBandRows) - 1;
+    for (const int32_t f : band_faces[static_cast<size_t>(b)]) {
+      const auto& t = mesh.faces[static_cast<size_t>(f)];
+      double x[3], y[3], z[3];
+      for (int k = 0; k < 3; ++k) {
+        x[k] = sx[static_cast<size_t>(t[k])];
+        y[k] = sy[static_cast<size_t>(t[k])];
+        z[k] = sz[static_cast<size_t>(t[k])];
+      }
+      double area = edge(x[0], y[0], x[1], y[1], x[2], y[2]);
+      if (area == 0) continue;
+      int i1 = 1, i2 = 2;  // orient so the interior has positive edge functions (both facings are drawn)
+      if (area < 0) {
+        std::swap(i1, i2);
+        area = -area;
+      }
+      const double xs[3] = {x[0], x[i1], x[i2]}, ys[3] = {y[0], y[i1], y[i2]};
+      const bool own[3] = {owns_edge(xs[1], ys[1], xs[2], ys[2]), owns_edge(xs[2], ys[2], xs[0], ys[0]),
+                           owns_edge(xs[0], ys[0], xs[1], ys[1])};
+      const int64_t c0 = std::max<int64_t>(0, static_cast<int64_t>(std::floor(std::min({xs[0], xs[1], xs[2]}) - 0.5)));
+      const int64_t c1 = std::min<int64_t>(width - 1, static_cast<int64_t>(std::ceil(std::max({xs[0], xs[1], xs[2]}) - 0.5)));
+      const int64_t r0 = std::max<int64_t>(row_lo, static_cast<int64_t>(std::floor(std::min({ys[0], ys[1], ys[2]}) - 0.5)));
+      const int64_t r1 = std::min<int64_t>(row_hi, static_cast<int64_t>(std::ceil(std::max({ys[0], ys[1], ys[2]}) - 0.5)));
+      const int idx[3] = {0, i1, i2};
+      for (int64_t row = r0; row <= r1; ++row) {
+        const double py = row + 0.5;
+        for (int64_t col = c0; col <= c1; ++col) {
+          const double px = col + 0.5;
+          const double w0 = edge(xs[1], ys[1], xs[2], ys[2], px, py);
+          const double w1 = edge(xs[2], ys[2], xs[0], ys[0], px, py);
+          const double w2 = edge(xs[0], ys[0], xs[1], ys[1], px, py);
+          if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+          if ((w0 == 0 && !own[0]) || (w1 == 0 && !own[1]) || (w2 == 0 && !own[2])) continue;
+          // Screen-space weights -> perspective-correct weights (divide by each corner's depth, renormalise).
+          double s[3] = {w0 / area, w1 / area, w2 / area};
+          double p[3], psum = 0;
+          for (int k = 0; k < 3; ++k) {
+            p[k] = s[k] / z[idx[k]];
+            psum += p[k];
+          }
+          const double depth = 1.0 / psum;
+          const size_t at = static_cast<size_t>(row * width + col);
+          if (!(depth < out.depth[at])) continue;  // ties keep the earlier (lower-index) face
+          out.depth[at] = static_cast<float>(depth);
+          out.face[at] = f;
+          std::array<float, 3> bc{};
+          for (int k = 0; k < 3; ++k) bc[static_cast<size_t>(idx[k])] = static_cast<float>(p[k] / psum);
+          out.bary[at] = bc;
+        }
+      }
+    }
+  });
+  return out;
+}
+
+Tensor render_mesh(const io::TriMesh& mesh, const Camera& camera, const Light& light, const Tensor* texture,
+                   const RenderSettings& settings) {
+  const int64_t W = settings.width, H = settings.height, V = mesh.num_vertices();
+  std::vector<double> texels;  // linear albedo, [3, TH, TW]
+  int64_t TH = 0, TW = 0;
+  if (texture) {
+    HF_CHECK(mesh.has_uvs(), "render: a texture was given but the mesh has no UVs");
+    HF_CHECK(texture->dim() == 3 && texture->size(0) == 3 && texture->size(1) > 0 && texture->size(2) > 0,
+             "render: the texture should be float32 [3, H, W], got ", texture->describe());
+    TH = texture->size(1);
+    TW = texture->size(2);
+    texels = texture->to_double_vector();
+    if (settings.texture_srgb)
+      for (double& t : texels) t = io::srgb_to_linear(std::clamp(t, 0.0, 1.0));
+  }
+  std::vector<float> vcol;
+  if (!texture && settings.vertex_colors.defined()) {
+    HF_CHECK(settings.vertex_colors.dim() == 2 && settings.vertex_colors.size(0) == V && settings.vertex_colors.size(1) == 3,
+             "render: vertex_colors should be [", V, ", 3], got ", settings.vertex_colors.describe());
+    for (double c : settings.vertex_colors.to_double_vector()) vcol.push_back(static_cast<float>(c));
+  }
+  const Fragments frag = rasterize(mesh, camera, W, H);
+  // Area-weighted vertex normals (the cross product's length is twice the area) and unit face normals.
+  const int64_t F = mesh.num_faces();
+  std::vector<Vec3> fn(static_cast<size_t>(F)), vn(static_cast<size_t>(V), Vec3{0.f, 0.f, 0.f});
+  for (int64_t f = 0; f < F; ++f) {
+    const auto& t = mesh.faces[static_cast<size_t>(f)];
+    const Vec3 c = cross(sub(mesh.positions[static_cast<size_t>(t[1])], mesh.positions[static_cast<size_t>(t[0])]),
+                         sub(mesh.positions[static_cast<size_t>(t[2])], mesh.positions[static_cast<size_t>(t[0])]));
+    fn[static_cast<size_t>(f)] = normalized(c);
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) vn[static_cast<size_t>(t[k])][static_cast<size_t>(d)] += c[static_cast<size_t>(d)];
+  }
+  for (auto& n : vn) n = normalized(n);
+  const Vec3 L = normalized(light.direction);
+  const View view = make_view(camera);
+  Tensor img = Tensor::empty({3, H, W}, DType::f32);
+  float* o = img.data<float>();
+  const double* tp = texels.empty() ? nullptr : texels.data();
+  parallel_for(H, [&](int64_t row) {
+    for (int64_t col = 0; col < W; ++col) {
+      const size_t at = static_cast<size_t>(row * W + col);
+      const int32_t f = frag.face[at];
+      if (f < 0) {
+        for (int c = 0; c < 3; ++c) o[(c * H + row) * W + col] = settings.background[static_cast<size_t>(c)];
+        continue;
+      }
+      const auto& t = mesh.faces[static_cast<size_t>(f)];
+      const auto& b = frag.bary[at];
+      Vec3 n = fn[static_cast<size_t>(f)];
+      if (settings.smooth_normals) {
+        Vec3 s{0.f, 0.f, 0.f};
+        for (int k = 0; k < 3; ++k)
+          for (int d = 0; d < 3; ++d) s[static_cast<size_t>(d)] += b[static_cast<size_t>(k)] * vn[static_cast<size_t>(t[k])][static_cast<size_t>(d)];
+        n = normalized(s);
+      }
+      // Two-sided: a normal facing away from the camera is flipped (open meshes show their inside lit).
+      Vec3 p{0.f, 0.f, 0.f};
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) p[static_cast<size_t>(d)] += b[static_cast<size_t>(k)] * mesh.positions[static_cast<size_t>(t[k])][static_cast<size_t>(d)];
+      if (dot(n, sub(view.eye, p)) < 0.f) n = {-n[0], -n[1], -n[2]};
+      const float shade = light.ambient + light.intensity * std::max(0.f, dot(n, L));
+      float albedo[3] = {settings.base_color[0], settings.base_color[1], settings.base_color[2]};
+      if (tp) {
+        const auto& fu = mesh.face_uvs[static_cast<size_t>(f)];
+        double u = 0, v = 0;
+        for (int k = 0; k < 3; ++k) {
+          u += b[static_cast<size_t>(k)] * mesh.uvs[static_cast<size_t>(fu[k])][0];
+          v += b[static_cast<size_t>(k)] * mesh.uvs[static_cast<size_t>(fu[k])][1];
+        }
+        // Bilinear, clamp to edge; texel centres at ((c + 0.5) / W, 1 - (r + 0.5) / H).
+        const double x = std::clamp(u * TW - 0.5, 0.0, static_cast<double>(TW - 1));
+        const double y = std::clamp((1.0 - v) * TH - 0.5, 0.0, static_cast<double>(TH - 1));
+        const int64_t x0 = static_cast<int64_t>(x), y0 = static_cast<int64_t>(y);
+        const int64_t x1 = std::min(x0 + 1, TW - 1), y1 = std::min(y0 + 1, TH - 1);
+        const double fx = x - static_cast<double>(x0), fy = y - static_cast<double>(y0);
+        for (int c = 0; c < 3; ++c) {
+          const double* ch = tp + c * TH * TW;
+          albedo[c] = static_cast<float>((1 - fy) * ((1 - fx) * ch[y0 * TW + x0] + fx * ch[y0 * TW + x1]) +
+                      fy * ((1 - fx) * ch[y1 * TW + x0] + fx * ch[y1 * TW + x1]));
+        }
+      } else if (!vcol.empty()) {
+        for (int c = 0; c < 3; ++c)
+          albedo[c] = b[0] * vcol[static_cast<size_t>(t[0] * 3 + c)] + b[1] * vcol[static_cast<size_t>(t[1] * 3 + c)] +
+                      b[2] * vcol[static_cast<size_t>(t[2] * 3 + c)];
+      }
+      for (int c = 0; c < 3; ++c) {
+        const float lin = std::clamp(albedo[c] * shade, 0.f, 1.f);
+        o[(c * H + row) * W + col] = settings.output_srgb ? static_cast<float>(io::linear_to_srgb(lin)) : lin;
+      }
+    }
+  });
+  return img;
+}
+
+Tensor hstack_images(const std::vector<Tensor>& images) {
+  HF_CHECK(!images.empty(), "hstack_images: no images");
+  const int64_t H = images[0].size(1);
+  int64_t W = 0;
+  for (size_t i = 0; i < images.size(); ++i) {
+    HF_CHECK(images[i].dim() == 3 && images[i].size(0) == 3 && images[i].size(1) == H, "hstack_images: image ", i,
+             " should be [3, ", H, ", W], got ", images[i].describe());
+    W += images[i].size(2);
+  }
+  Tensor out = Tensor::empty({3, H, W}, DType::f32);
+  float* o = out.data<float>();
+  int64_t x0 = 0;
+  for (const Tensor& im : images) {
+    const std::vector<double> s = im.to_double_vector();
+    const int64_t w = im.size(2);
+    for (int64_t ch = 0; ch < 3; ++ch)
+      for (int64_t r = 0; r < H; ++r)
+        for (int64_t x = 0; x < w; ++x) o[(ch * H + r) * W + x0 + x] = static_cast<float>(s[static_cast<size_t>((ch * H + r) * w + x)]);
+    x0 += w;
+  }
+  return out;
+}
+
+}  // namespace hf::render
