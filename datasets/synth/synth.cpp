@@ -1,6 +1,7 @@
 #include "datasets/synth/synth.h"
 
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -147,12 +148,7 @@ void validate_synth_options(const SynthOptions& o) {
   HF_CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end(), "synth: the alphas repeat a value");
 }
 
-ScanSet synthesize(const SynthOptions& options, const HeadTemplate& tmpl, const fs::path& out,
-                   const SynthProgress& progress) {
-  validate_synth_options(options);
-  SynthOptions o = options;
-  std::sort(o.alphas.begin(), o.alphas.end());
-  validate_template(tmpl, "synth: template '" + tmpl.name + "'");
+void check_synth_output(const fs::path& out) {
   HF_CHECK(!out.empty(), "synth: no output folder given");
   std::error_code ec;
   if (fs::exists(out, ec)) {
@@ -163,6 +159,21 @@ ScanSet synthesize(const SynthOptions& options, const HeadTemplate& tmpl, const 
   fs::create_directories(parent, ec);
   HF_CHECK(fs::is_directory(parent), "synth: cannot create the folder '", parent.string(), "' for the output '",
            out.string(), "'", ec ? ": " + ec.message() : std::string());
+  std::string pattern = (parent / (out.filename().string() + ".tmp-XXXXXX")).string();
+  HF_CHECK(::mkdtemp(pattern.data()) != nullptr, "synth: cannot write beside the output '", out.string(),
+           "' (creating a temporary folder in '", parent.string(), "' failed: ", std::strerror(errno), ")");
+  ::rmdir(pattern.c_str());
+}
+
+ScanSet synthesize(const SynthOptions& options, const HeadTemplate& tmpl, const fs::path& out,
+                   const SynthProgress& progress) {
+  validate_synth_options(options);
+  SynthOptions o = options;
+  std::sort(o.alphas.begin(), o.alphas.end());
+  validate_template(tmpl, "synth: template '" + tmpl.name + "'");
+  check_synth_output(out);
+  std::error_code ec;
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   std::string pattern = (parent / (out.filename().string() + ".tmp-XXXXXX")).string();
   HF_CHECK(::mkdtemp(pattern.data()) != nullptr, "synth: cannot write beside the output '", out.string(),
            "' (creating a temporary folder in '", parent.string(), "' failed: ", std::strerror(errno), ")");

@@ -36,6 +36,10 @@ using SynthProgress = std::function<void(int64_t done, int64_t total)>;
 // Checks the options (subject count >= 1, resolution range, alphas) and throws hf::Error naming the bad one.
 void validate_synth_options(const SynthOptions& options);
 
+// Checks that `out` can be written (it does not exist or is an empty folder, and a folder can be made beside it)
+// before any work starts; throws hf::Error naming it.
+void check_synth_output(const std::filesystem::path& out);
+
 // Writes the scan set to `out` (which must not exist, or be an empty folder) and returns it as read back from
 // the manifest (read_scan_set).
 ScanSet synthesize(const SynthOptions& options, const HeadTemplate& tmpl, const std::filesystem::path& out,

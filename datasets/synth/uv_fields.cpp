@@ -52,6 +52,30 @@ std::vector<float> mask_channel(const Tensor& masks, int64_t channel) {
   return std::vector<float>(m, m + n);
 }
 
+// The share of each res x res texel covered by a template mask (box average of its own resolution's texels), so
+// thin regions like eyebrows keep a soft weight at low map resolutions instead of vanishing under a threshold.
+std::vector<float> mask_coverage(const HeadTemplate& t, int64_t channel, int64_t res) {
+  const int64_t R = t.masks.size(1), C = t.masks.size(2);
+  const uint8_t* m = t.masks.data<uint8_t>() + channel * R * C;
+  std::vector<double> sum(static_cast<size_t>(res * res), 0.0), count(static_cast<size_t>(res * res), 0.0);
+  for (int64_t r = 0; r < R; ++r)
+    for (int64_t c = 0; c < C; ++c) {
+      const size_t o = static_cast<size_t>((r * res / R) * res + c * res / C);
+      sum[o] += m[r * C + c] ? 1.0 : 0.0;
+      count[o] += 1.0;
+    }
+  std::vector<float> out(sum.size(), 0.f);
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (count[i] > 0) {
+      out[i] = static_cast<float>(sum[i] / count[i]);
+    } else {  // a mask coarser than the map: sample its texel
+      const int64_t r = static_cast<int64_t>(i) / res, c = static_cast<int64_t>(i) % res;
+      out[i] = m[(r * R / res) * C + c * C / res] ? 1.f : 0.f;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<float> blur_field(const std::vector<float>& field, int64_t res, int64_t radius) {
@@ -172,15 +196,15 @@ UvFields compute_uv_fields(const HeadTemplate& tmpl, int64_t res) {
   f.skin = mask_channel(f.masks, 0);
   f.lips = blur_field(indicator(f.part, part_index("lips")), res, r_fine);
   {
-    const std::vector<float> lm = blur_field(mask_channel(f.masks, 1), res, r_fine);
+    const std::vector<float> lm = blur_field(mask_coverage(tmpl, 1, res), res, r_fine);
     for (size_t t = 0; t < n; ++t) f.lips[t] = std::max(f.lips[t], lm[t]);
   }
   f.cheeks = blur_field(indicator(f.part, part_index("cheeks")), res, r_soft);
   f.nose = blur_field(indicator(f.part, part_index("nose")), res, r_soft);
   f.chin = blur_field(indicator(f.part, part_index("chin")), res, r_soft);
   f.forehead = blur_field(indicator(f.part, part_index("forehead")), res, r_soft);
-  f.eyebrows = blur_field(mask_channel(f.masks, 3), res, r_fine);
-  f.beard = blur_field(mask_channel(f.masks, 4), res, r_soft);
+  f.eyebrows = blur_field(mask_coverage(tmpl, 3, res), res, r_fine);
+  f.beard = blur_field(mask_coverage(tmpl, 4, res), res, r_soft);
   f.t_zone.resize(n);
   f.crows_feet.assign(n, 0.f);
   f.nasolabial.assign(n, 0.f);

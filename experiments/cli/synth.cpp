@@ -65,6 +65,7 @@ void print_ita_table(const data::ScanSet& set, int64_t res) {
 void run_synth(SynthCliOptions& o) {
   if (!o.alphas.empty()) o.synth.alphas = parse_alphas(o.alphas);
   data::validate_synth_options(o.synth);
+  data::check_synth_output(o.out);  // before the template is built: a bad --out fails at once
   const auto start = std::chrono::steady_clock::now();
   const data::HeadTemplate tmpl = data::load_template(o.synth.template_spec);
   const bool quiet = o.quiet;
