@@ -67,7 +67,7 @@ V3 rot_x(V3 p, double angle) {
 struct HeadShape {
   V3 cranium_c{0, 1.6, -1.0}, cranium_r{7.3, 9.7, 9.7};
   V3 occiput_c{0, 0.5, -6.5}, occiput_r{5.2, 5.5, 4.2};
-  V3 face_c{0, -3.0, 2.6}, face_r{5.9, 6.2, 6.5};
+  V3 face_c{0, -3.6, 2.6}, face_r{5.9, 7.0, 6.4};
   V3 muzzle_c{0, -6.3, 6.2}, muzzle_r{3.3, 2.5, 3.0};
   V3 gonion{4.9, -8.0, -0.6};
   V3 jaw_front{1.5, -10.7, 5.8};
@@ -77,9 +77,9 @@ struct HeadShape {
   V3 zygoma_c{4.4, -1.7, 5.5}, zygoma_r{2.0, 1.3, 2.2};
   V3 cheek_c{3.7, -5.0, 5.9}, cheek_r{2.1, 2.3, 2.3};
   V3 brow_mid{0, 1.6, 8.7}, brow_side{4.6, 1.8, 6.9};
-  double brow_r = 1.0;
+  double brow_r = 0.85;
   V3 socket_c{3.2, -0.35, 8.5}, socket_r{1.85, 1.3, 1.45};
-  V3 eye_c{3.2, -0.45, 6.85};
+  V3 eye_c{3.2, -0.45, 7.0};
   double eye_r = 1.2;
   V3 nasion{0, 0.5, 8.7}, nose_tip{0, -3.9, 10.7};
   double bridge_r0 = 0.55, bridge_r1 = 0.9, tip_r = 0.95;
@@ -98,8 +98,8 @@ double head_sdf(V3 p, const HeadShape& s) {
   d = smin(d, sd_ellipsoid(p, s.occiput_c, s.occiput_r), 2.0);
   d = smin(d, sd_ellipsoid(p, s.face_c, s.face_r), 2.0);
   d = smin(d, sd_ellipsoid(p, s.muzzle_c, s.muzzle_r), 2.5);
-  d = smin(d, sd_round_cone(m, s.gonion, s.jaw_front, s.jaw_r0, s.jaw_r1), 2.2);
-  d = smin(d, sd_ellipsoid(p, s.chin_c, s.chin_r), 1.2);
+  d = smin(d, sd_round_cone(m, s.gonion, s.jaw_front, s.jaw_r0, s.jaw_r1), 3.0);
+  d = smin(d, sd_ellipsoid(p, s.chin_c, s.chin_r), 2.0);
   {  // neck: a vertical elliptic cylinder below neck_top
     const double qx = p.x / s.neck_rx, qz = (p.z - s.neck_z) / s.neck_rz;
     const double k0 = std::sqrt(qx * qx + qz * qz);
@@ -340,7 +340,7 @@ ChartUv unfold_cap(const Grid& g, const std::vector<V3>& pos) {
   for (int j = g.cap_row; j < g.R; ++j)
     for (int i = 0; i < g.C; ++i) {
       const double th = g.theta[static_cast<size_t>(i)], r = rho[static_cast<size_t>(j)];
-      c.put(i, j, r * std::sin(th), r * std::cos(th));
+      c.put(i, j, r * std::sin(th), -r * std::cos(th));  // seen from above: the face at the bottom, not mirrored
     }
   c.put(0, g.R, 0, 0);  // the crown
   return c;
@@ -485,14 +485,14 @@ const std::vector<NamedMode>& named_modes() {
       {"eye_spacing", [](HeadShape& s) { s.socket_c.x += 0.2; s.eye_c.x += 0.2; }},
       {"eye_depth", [](HeadShape& s) { s.eye_c.z -= 0.2; s.socket_c.z -= 0.1; }},
       {"eye_size", [](HeadShape& s) { s.socket_r.y += 0.15; s.socket_r.x += 0.1; }},
-      {"nose_length", [](HeadShape& s) { s.nose_tip.y -= 0.35; s.ala_c.y -= 0.3; }},
+      {"nose_length", [](HeadShape& s) { s.nose_tip.y -= 0.25; s.ala_c.y -= 0.2; }},
       {"nose_projection", [](HeadShape& s) { s.nose_tip.z += 0.35; }},
-      {"nose_width", [](HeadShape& s) { s.ala_c.x += 0.2; s.ala_r += 0.08; }},
-      {"nose_bridge", [](HeadShape& s) { s.bridge_r0 += 0.12; s.nasion.z += 0.2; }},
+      {"nose_width", [](HeadShape& s) { s.ala_c.x += 0.12; s.ala_r += 0.05; }},
+      {"nose_bridge", [](HeadShape& s) { s.bridge_r0 += 0.08; s.nasion.z += 0.12; }},
       {"lip_fullness", [](HeadShape& s) { s.upper_lip_r.z += 0.15; s.lower_lip_r.z += 0.18; s.upper_lip_r.y += 0.08; s.lower_lip_r.y += 0.1; }},
       {"mouth_width", [](HeadShape& s) { s.upper_lip_r.x += 0.3; s.lower_lip_r.x += 0.3; }},
       {"ear_size", [](HeadShape& s) { s.ear_scale += 0.1; }},
-      {"ear_protrusion", [](HeadShape& s) { s.ear_out += 0.3; s.ear_r.x += 0.1; }},
+      {"ear_protrusion", [](HeadShape& s) { s.ear_out += 0.2; }},
       {"neck_width", [](HeadShape& s) { s.neck_rx += 0.4; s.neck_rz += 0.35; }},
   };
   return modes;

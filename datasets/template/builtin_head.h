@@ -18,7 +18,7 @@ struct BuiltinHeadOptions {
   int columns = 96;                // vertices around each ring (even: the grid is mirror-symmetric about x = 0)
   int rows = 44;                   // rings from the neck cut to below the crown (plus one crown vertex)
   int64_t mask_resolution = 512;   // UV masks [5, R, R]
-  int random_modes_per_part = 2;   // smooth random radial-basis modes per part, after the named modes
+  int random_modes_per_part = 1;   // smooth random radial-basis modes per part, after the 27 named modes
   uint64_t seed = 2025;            // for the random modes
 };
 
