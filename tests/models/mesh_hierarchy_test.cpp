@@ -10,6 +10,7 @@
 #include <map>
 
 #include "datasets/template/head_template.h"
+#include "datasets/template/ict_template.h"
 #include "framework/core/threads.h"
 #include "framework/io/hdf5/h5file.h"
 #include "models/mesh_vae/hierarchy_cache.h"
@@ -394,6 +395,63 @@ TEST_F(HierarchyCache, CorruptFilesAreRebuiltWithAWarning) {
     }
     EXPECT_NE(expect_rebuilt("empty").find("missing"), std::string::npos);
   }
+}
+
+// Every kept vertex's row of U is a single 1 on itself, every other row a convex combination.
+void expect_up_consistent(const MeshHierarchy& h, const std::string& what) {
+  for (int64_t l = 0; l < h.levels(); ++l) {
+    const SparseMatrix::Triplets t = h.up[l]->to_triplets();
+    std::vector<double> sum(h.num_vertices[l], 0.0);
+    for (size_t k = 0; k < t.values.size(); ++k) {
+      ASSERT_TRUE(t.values[k] > 0 && t.values[k] <= 1) << what;
+      sum[t.rows[k]] += t.values[k];
+    }
+    for (double x : sum) ASSERT_NEAR(x, 1.0, 1e-12) << what;
+    std::vector<int64_t> row_start(h.num_vertices[l] + 1, 0);
+    for (int64_t r : t.rows) ++row_start[r + 1];
+    for (int64_t v = 0; v < h.num_vertices[l]; ++v) row_start[v + 1] += row_start[v];
+    for (size_t i = 0; i < h.kept[l].size(); ++i) {
+      const int64_t v = h.kept[l][i];
+      ASSERT_EQ(row_start[v + 1] - row_start[v], 1) << what << " level " << l << " kept vertex " << v;
+      EXPECT_EQ(t.cols[row_start[v]], static_cast<int64_t>(i));
+      EXPECT_EQ(t.values[row_start[v]], 1.0);
+    }
+  }
+}
+
+TEST(HierarchyTiming, IctFaceKitTemplate) {
+  HF_REQUIRE_SHARED(shared);
+  const data::HeadTemplate t = data::ict_facekit_template(shared / "data/ict-facekit", 64);
+  ASSERT_EQ(t.num_vertices(), data::kIctHeadVertices);
+  const auto start = std::chrono::steady_clock::now();
+  const TemplateHierarchy h = build_template_hierarchy(t, {4, 4}, {2, 2});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "ICT-FaceKit (" << t.num_vertices() << " vertices) hierarchy [4,4] / parts [2,2]: " << seconds
+            << " s; levels";
+  for (int64_t n : h.full.num_vertices) std::cout << " " << n;
+  std::cout << "; parts (sub-mesh vertices / labelled)";
+  for (size_t p = 0; p < h.parts.size(); ++p)
+    std::cout << " " << h.parts[p].name << "=" << h.parts[p].vertices.size() << "/"
+              << std::count(t.vertex_part.begin(), t.vertex_part.end(), static_cast<int32_t>(p));
+  // how far U (D x) lands from x for the template's own positions, per level: the up-sampling's geometric error
+  Eigen::MatrixXd x(t.num_vertices(), 3);
+  for (int64_t v = 0; v < t.num_vertices(); ++v)
+    for (int k = 0; k < 3; ++k) x(v, k) = t.mesh.positions[v][k];
+  for (int64_t l = 0; l < h.full.levels(); ++l) {
+    const SparseMatrix::Triplets u = h.full.up[l]->to_triplets();
+    Eigen::MatrixXd coarse(h.full.kept[l].size(), 3), back = Eigen::MatrixXd::Zero(x.rows(), 3);
+    for (size_t i = 0; i < h.full.kept[l].size(); ++i) coarse.row(i) = x.row(h.full.kept[l][i]);
+    for (size_t k = 0; k < u.values.size(); ++k) back.row(u.rows[k]) += u.values[k] * coarse.row(u.cols[k]);
+    const Eigen::VectorXd err = (back - x).rowwise().norm();
+    std::cout << "; level " << l + 1 << " U D x error mean " << err.mean() << " max " << err.maxCoeff() << " cm";
+    x = coarse;
+  }
+  std::cout << "\n";
+  RecordProperty("build_seconds", std::to_string(seconds));
+  EXPECT_EQ(h.full.num_vertices, (std::vector<int64_t>{11248, 2812, 703}));
+  expect_up_consistent(h.full, "ICT full");
+  for (const PartMesh& p : h.parts) expect_up_consistent(p.hierarchy, "ICT part " + p.name);
+  EXPECT_LT(seconds, 10.0);
 }
 
 }  // namespace
