@@ -196,7 +196,10 @@ ImportResult import_scan(const ImportOptions& opt) {
                                 {"S", "--S", opt.S, {1, 3}, "the specular map (1 or 3 channels)"},
                                 {"N", "--N", opt.N, {3}, "the tangent-space normal map (RGB)"},
                                 {"displacement", "--displacement", opt.displacement, {1, 3}, "the displacement map (1 or 3 channels)"}};
+  // The scan-set format (scan_set.h) requires C, S and N for every subject.
   if (opt.C.empty()) problem("--C: expected the reflectance map (sRGB RGB image)");
+  if (opt.S.empty()) problem("--S: expected the specular map (a scan set needs C, S and N for every subject)");
+  if (opt.N.empty()) problem("--N: expected the tangent-space normal map (a scan set needs C, S and N for every subject)");
   for (const MapInput& m : maps) {
     if (m.path.empty()) continue;
     if (!is_file(m.path)) {

@@ -14,7 +14,8 @@ namespace hf::data {
 struct ImportOptions {
   std::filesystem::path mesh;          // OBJ or PLY with UVs (one atlas in [0, 1])
   std::filesystem::path C;             // reflectance, sRGB
-  std::filesystem::path S, N, displacement;  // optional; linear data maps
+  std::filesystem::path S, N;          // specular, tangent-space normals: linear data maps, required by the format
+  std::filesystem::path displacement;  // optional; linear
   std::string scale;                   // "" = the mesh is in cm; else a positive number multiplying positions
   std::string attribution;             // licence/credit text of the scan
   std::string id;                      // subject id; "" = the template name

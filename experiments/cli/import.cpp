@@ -1,4 +1,4 @@
-// headforge import --mesh M --C IMG [--S IMG] [--N IMG] [--displacement IMG] [--scale S] [--attribution TEXT]
+// headforge import --mesh M --C IMG --S IMG --N IMG [--displacement IMG] [--scale S] [--attribution TEXT]
 //                  [--id ID] [--name NAME] --out DIR
 // One real scan's loose files -> a one-subject scan set (issue 5); the work is datasets/scan_set/import_scan.h.
 #include <array>
@@ -18,8 +18,8 @@ void register_import(CLI::App& app) {
       "import", "Loose files of one real scan (mesh + maps) -> a one-subject scan set whose template is the scan's own mesh");
   sub->add_option("--mesh", (*paths)[0], "The scan's mesh: OBJ or PLY with UVs in [0, 1] (seams are welded)");
   sub->add_option("--C", (*paths)[1], "Reflectance (colour) map, sRGB; square");
-  sub->add_option("--S", (*paths)[2], "Specular map (1 or 3 channels); square");
-  sub->add_option("--N", (*paths)[3], "Tangent-space normal map, (n + 1) / 2 per channel; square");
+  sub->add_option("--S", (*paths)[2], "Specular map (1 or 3 channels); square; required");
+  sub->add_option("--N", (*paths)[3], "Tangent-space normal map, (n + 1) / 2 per channel; square; required");
   sub->add_option("--displacement", (*paths)[4], "Displacement map (1 or 3 channels); square");
   sub->add_option("--scale", o->scale,
                   "Factor from the mesh's units to cm; required when the mesh is not in cm (a head spans 10-100 cm)");

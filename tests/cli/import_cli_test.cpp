@@ -135,44 +135,56 @@ class ImportCliErrors : public ImportCli {
     expect_nothing_written(made);
   }
   std::string mesh() const { return " --mesh " + quote((lps_ / "LeePerrySmith.obj").string()); }
-  std::string colour() const { return " --C " + quote((lps_ / "Map-COL.jpg").string()); }
+  std::string required_maps() const {
+    return " --C " + quote((lps_ / "Map-COL.jpg").string()) + " --S " + quote((lps_ / "Map-SPEC.jpg").string()) +
+           " --N " + quote((lps_ / "Infinite-Level_02_Tangent_SmoothUV.jpg").string());
+  }
+  std::string data_maps() const {
+    return " --S " + quote((lps_ / "Map-SPEC.jpg").string()) + " --N " +
+           quote((lps_ / "Infinite-Level_02_Tangent_SmoothUV.jpg").string());
+  }
   fs::path lps_;
 };
 
 TEST_F(ImportCliErrors, MissingFiles) {
-  expect_fails(" --mesh no/such.obj" + colour() + " --scale 3.5", {"no/such.obj", "no such file", "OBJ or PLY"});
-  expect_fails(mesh() + " --C no/such.png --scale 3.5", {"--C 'no/such.png'", "no such file", "reflectance"});
-  expect_fails(mesh() + " --scale 3.5", {"--C: expected the reflectance map"});
-  expect_fails(mesh() + colour() + " --N gone.png --scale 3.5", {"--N 'gone.png'", "normal map"});
+  expect_fails(" --mesh no/such.obj" + required_maps() + " --scale 3.5", {"no/such.obj", "no such file", "OBJ or PLY"});
+  expect_fails(mesh() + " --C no/such.png" + data_maps() + " --scale 3.5", {"--C 'no/such.png'", "no such file", "reflectance"});
+  expect_fails(mesh() + " --scale 3.5", {"--C: expected the reflectance map", "--S: expected the specular map",
+                                         "--N: expected the tangent-space normal map"});
+  expect_fails(mesh() + " --C " + quote((lps_ / "Map-COL.jpg").string()) + " --S " +
+                   quote((lps_ / "Map-SPEC.jpg").string()) + " --N gone.png --scale 3.5",
+               {"--N 'gone.png'", "normal map"});
 }
 
 TEST_F(ImportCliErrors, UnreadableAndNonSquareMaps) {
   { std::ofstream(dir_ / "broken.png") << "not a png"; }
-  expect_fails(mesh() + " --C broken.png --scale 3.5", {"broken.png"}, {"broken.png"});
+  expect_fails(mesh() + " --C broken.png" + data_maps() + " --scale 3.5", {"broken.png"}, {"broken.png"});
   io::write_image(dir_ / "wide.png", Tensor::zeros({3, 32, 64}));
-  expect_fails(mesh() + colour() + " --S wide.png --scale 3.5", {"wide.png", "64x32", "square"}, {"broken.png", "wide.png"});
+  expect_fails(mesh() + required_maps() + " --displacement wide.png --scale 3.5", {"wide.png", "64x32", "square"},
+               {"broken.png", "wide.png"});
   io::write_image(dir_ / "grey.png", Tensor::zeros({1, 32, 32}));
-  expect_fails(mesh() + " --C grey.png --scale 3.5", {"grey.png", "1 channels", "sRGB RGB"},
+  expect_fails(mesh() + " --C grey.png" + data_maps() + " --scale 3.5", {"grey.png", "1 channels", "sRGB RGB"},
                {"broken.png", "wide.png", "grey.png"});
 }
 
 TEST_F(ImportCliErrors, MeshWithoutUvs) {
   { std::ofstream(dir_ / "bare.obj") << "v 0 0 0\nv 20 0 0\nv 0 20 0\nv 0 0 20\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"; }
-  expect_fails(" --mesh bare.obj" + colour(), {"bare.obj", "no UVs"}, {"bare.obj"});
+  expect_fails(" --mesh bare.obj" + required_maps(), {"bare.obj", "no UVs"}, {"bare.obj"});
 }
 
 TEST_F(ImportCliErrors, BadOrMissingScale) {
-  expect_fails(mesh() + colour(), {"LeePerrySmith.obj", "8.5", "not in cm", "give --scale"});
-  expect_fails(mesh() + colour() + " --scale -2", {"--scale '-2'", "positive number"});
-  expect_fails(mesh() + colour() + " --scale 0", {"--scale '0'", "positive number"});
-  expect_fails(mesh() + colour() + " --scale abc", {"--scale 'abc'", "positive number"});
-  expect_fails(mesh() + colour() + " --scale 100", {"--scale 100", "856", "10 to 100 cm"});
+  expect_fails(mesh() + required_maps(), {"LeePerrySmith.obj", "8.5", "not in cm", "give --scale"});
+  expect_fails(mesh() + required_maps() + " --scale -2", {"--scale '-2'", "positive number"});
+  expect_fails(mesh() + required_maps() + " --scale 0", {"--scale '0'", "positive number"});
+  expect_fails(mesh() + required_maps() + " --scale abc", {"--scale 'abc'", "positive number"});
+  expect_fails(mesh() + required_maps() + " --scale 100", {"--scale 100", "856", "10 to 100 cm"});
 }
 
 TEST_F(ImportCliErrors, EveryProblemIsListedAndAnExistingFolderIsKept) {
-  expect_fails(mesh() + " --C no/such.png --scale abc --id 'a b'", {"3 problems", "no/such.png", "'abc'", "--id 'a b'"});
+  expect_fails(mesh() + " --C no/such.png" + data_maps() + " --scale abc --id 'a b'",
+               {"3 problems", "no/such.png", "'abc'", "--id 'a b'"});
   fs::create_directories(dir_ / "out");
-  const auto r = run_headforge("import" + mesh() + colour() + " --scale 3.5 --out " + quote((dir_ / "out").string()), dir_);
+  const auto r = run_headforge("import" + mesh() + required_maps() + " --scale 3.5 --out " + quote((dir_ / "out").string()), dir_);
   EXPECT_EQ(r.code, 1);
   EXPECT_HAS(r.err, "already exists");
   EXPECT_TRUE(fs::is_directory(dir_ / "out"));
