@@ -177,7 +177,7 @@ TEST_F(ImportCliErrors, BadOrMissingScale) {
   expect_fails(mesh() + required_maps() + " --scale -2", {"--scale '-2'", "positive number"});
   expect_fails(mesh() + required_maps() + " --scale 0", {"--scale '0'", "positive number"});
   expect_fails(mesh() + required_maps() + " --scale abc", {"--scale 'abc'", "positive number"});
-  expect_fails(mesh() + required_maps() + " --scale 100", {"--scale 100", "856", "10 to 100 cm"});
+  expect_fails(mesh() + required_maps() + " --scale 100", {"--scale 100", "855", "10 to 100 cm"});
 }
 
 TEST_F(ImportCliErrors, EveryProblemIsListedAndAnExistingFolderIsKept) {
