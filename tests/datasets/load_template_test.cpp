@@ -1,0 +1,74 @@
+// load_template (datasets/template/load_template.h): an ICT-FaceKit folder, a scan-set folder, and bad specs.
+#include "datasets/template/load_template.h"
+
+#include <gtest/gtest.h>
+
+#include "datasets/scan_set/import_scan.h"
+#include "datasets/scan_set/scan_set.h"
+#include "datasets/template/ict_template.h"
+#include "tests/support/op_check.h"
+#include "tests/support/temp_dir.h"
+
+namespace hf::data {
+namespace {
+
+namespace fs = std::filesystem;
+using test::expect_error;
+
+class LoadTemplate : public test::TempDirTest {};
+
+TEST_F(LoadTemplate, IctFolderAndItsScanSetRoundTrip) {
+  HF_REQUIRE_SHARED(shared);
+  const HeadTemplate ict = load_template((shared / "data/ict-facekit").string(), 128);
+  EXPECT_EQ(ict.name, "ict-facekit");
+  EXPECT_EQ(ict.num_vertices(), kIctHeadVertices);
+  // Stored in a scan-set folder and read back through the same entry: the same template.
+  ScanSet set;
+  set.root = dir_;
+  set.name = "ict-only";
+  set.attribution = ict.attribution;
+  set.tmpl = ict;
+  write_template_files(dir_, set);
+  // A scan set lists at least one subject; this one only needs to exist (the template is what is read back).
+  SubjectRecord s;
+  s.id = "s0";
+  s.mesh = set.template_files.mesh;
+  for (const char* m : {"C", "S", "N"}) s.maps[m] = set.template_files.masks[0].second;
+  set.subjects.push_back(s);
+  write_manifest(dir_, set);
+  const HeadTemplate back = load_template(dir_.string());
+  EXPECT_EQ(template_hash(back), template_hash(ict));
+  EXPECT_EQ(back.mesh.positions, ict.mesh.positions);
+  EXPECT_EQ(back.landmarks, ict.landmarks);
+  EXPECT_EQ(back.masks.to_vector<uint8_t>(), ict.masks.to_vector<uint8_t>());
+  EXPECT_EQ(back.identity_basis.to_vector<float>(), ict.identity_basis.to_vector<float>());
+  EXPECT_EQ(back.attribution, ict.attribution);
+}
+
+TEST_F(LoadTemplate, ImportedScanSet) {
+  HF_REQUIRE_SHARED(shared);
+  const fs::path lps = shared / "data/lee-perry-smith";
+  ImportOptions o;
+  o.mesh = lps / "LeePerrySmith.obj";
+  o.C = lps / "Map-COL.jpg";
+  o.S = lps / "Map-SPEC.jpg";
+  o.N = lps / "Infinite-Level_02_Tangent_SmoothUV.jpg";
+  o.scale = "3.5";
+  o.attribution = "Infinite, 3D Head Scan by Lee Perry-Smith, CC BY 3.0";
+  o.out = dir_ / "lps";
+  const ImportResult r = import_scan(o);
+  EXPECT_EQ(r.file_vertices, 9279);
+  EXPECT_EQ(r.welded_vertices, 8844);
+  const HeadTemplate t = load_template(o.out.string());
+  EXPECT_EQ(t.name, "LeePerrySmith");
+  EXPECT_EQ(t.num_vertices(), 8844);
+  EXPECT_EQ(t.attribution, o.attribution);
+}
+
+TEST_F(LoadTemplate, BadSpecs) {
+  expect_error([&] { load_template((dir_ / "nowhere").string()); }, {"nowhere", "builtin", "ICT-FaceKit", "scan-set"});
+  expect_error([&] { load_template(dir_.string()); }, {dir_.string(), "manifest.yaml", "head_neutral.obj"});
+}
+
+}  // namespace
+}  // namespace hf::data
