@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
     hf::cli::register_synth(app);
     hf::cli::register_import(app);
     hf::cli::register_prepare(app);
+    hf::cli::register_generate(app);
+    hf::cli::register_encode(app);
+    hf::cli::register_eval(app);
     hf::cli::register_pending(app);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,17 +16,12 @@ struct PendingVerb {
 };
 
 constexpr PendingVerb kPending[] = {
-    {"encode", "A mesh -> its geometry latent z_g (per part) under a trained geometry model",
-     "issue 6 (the geometry generator)"},
-    {"generate", "Generate heads (geometry, then textures) from a trained pipeline",
-     "issue 6 (geometry; textures with a later texture issue)"},
     {"retone", "Artist workflow: change a generated head's skin tone", "a later artist-workflow issue"},
     {"edit", "Artist workflow: edit a generated head's geometry or texture", "a later artist-workflow issue"},
     {"render", "Preview renders of a head", "a later artist-workflow issue"},
     {"export", "Export a head for artists: glTF 2.0 / OBJ + MTL with every map", "a later artist-workflow issue"},
     {"maps", "Deterministic map tools: normals from displacement (FFT), integrate, sobel, ica",
      "a later texture issue"},
-    {"eval", "The paper's metrics: fid, kid, nn, lip-hue, ita, features, reconstruction", "a later evaluation issue"},
     {"experiment", "Reproduce a paper table end to end: table1, table2, table3", "a later evaluation issue"},
 };
 

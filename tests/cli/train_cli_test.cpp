@@ -85,8 +85,7 @@ TEST(InfoCli, ConfigAsYamlAndJson) {
 
 TEST(PendingVerbs, SayWhichIssueBringsThemAndExit1) {
   const std::pair<const char*, const char*> verbs[] = {
-      {"prepare", "issue 5"},
-      {"encode", "issue 6"},       {"generate", "issue 6"},  {"retone", "artist-workflow"},
+      {"retone", "artist-workflow"},
       {"edit", "artist-workflow"}, {"render", "artist-workflow"}, {"export", "artist-workflow"},
       {"maps", "texture"},         {"eval fid", "evaluation"}, {"experiment table1", "evaluation"}};
   for (const auto& [verb, issue] : verbs) {

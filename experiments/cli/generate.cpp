@@ -1,0 +1,150 @@
+// headforge generate --geometry CKPT --out DIR [--class label=value ...] [--seed S] [--count N] [--truncation T]
+//                    [--from latent.yaml [--resample-part PART]]
+// The geometry of new heads from the geometry generator F (paper §3.1; spec §2.2 "Sampling"): z_g ~ N(μ_c,
+// diag(T·σ_c)²) from the checkpoint's class statistics, or N(0, I)·T without --class, decoded to DIR/mesh.obj
+// (template topology and UVs, cm, the dataset's aligned frame) with DIR/latent.yaml; --count N writes DIR/0000 ...
+// DIR/<N-1>. --from decodes a latent file again; with --resample-part only that part's block is drawn anew
+// (Aliari et al. 2023's per-part editing). Sample i uses random stream (seed, i), so --count does not change sample 0.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "experiments/cli/verbs.h"
+#include "framework/core/error.h"
+#include "framework/io/mesh/mesh.h"
+#include "framework/ops/shape.h"
+#include "models/mesh_vae/geometry_generator.h"
+#include "models/mesh_vae/latent_file.h"
+
+namespace hf::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct GenerateOptions {
+  std::string geometry, out, from, resample_part;
+  std::vector<std::string> classes;
+  uint64_t seed = 0;
+  int64_t count = 1;
+  bool count_given = false;
+  double truncation = 1.0;
+};
+
+mesh_vae::ClassRequest parse_classes(const std::vector<std::string>& flags) {
+  mesh_vae::ClassRequest out;
+  for (const std::string& f : flags) out.push_back(mesh_vae::parse_class_flag(f));
+  return out;
+}
+
+void write_head(const mesh_vae::LoadedGeometry& g, const fs::path& dir, const std::vector<float>& z,
+                mesh_vae::LatentFile latent) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  HF_CHECK(fs::is_directory(dir), "--out '", dir.string(), "': cannot create the folder (", ec.message(), ")");
+  const Tensor v = mesh_vae::decode_vertices(g, Tensor::from_vector<float>(z, {1, g.latent_dim()}));
+  io::write_obj(dir / "mesh.obj", mesh_vae::template_mesh_with(g.head_template(), reshape(v, {v.size(1), 3})));
+  latent.checkpoint = fs::absolute(g.checkpoint).lexically_normal().string();
+  latent.params_sha256 = g.params_sha256;
+  latent.template_hash = g.template_hash;
+  latent.set_z(data::part_names(), z);
+  mesh_vae::write_latent_file(dir / "latent.yaml", latent);
+}
+
+void warn(const std::string& text) { std::cerr << "headforge: warning: " << text << "\n"; }
+
+// --from [--resample-part]: the stored latent again, or with one part's block drawn anew.
+void generate_from(const GenerateOptions& o, const mesh_vae::LoadedGeometry& g, const mesh_vae::ClassRequest& asked) {
+  const mesh_vae::LatentFile in = mesh_vae::read_latent_file(o.from);
+  HF_CHECK(in.template_hash == g.template_hash, "--from '", o.from, "': the latent belongs to template ", in.template_hash,
+           ", the checkpoint '", o.geometry, "' to template ", g.template_hash);
+  if (in.params_sha256 != g.params_sha256)
+    warn("--from '" + o.from + "' was made with another geometry model (parameters " + in.params_sha256 + ", not " +
+         g.params_sha256 + "); its blocks may mean something else here");
+  const std::vector<std::string>& parts = data::part_names();
+  HF_CHECK(in.z_g.size() == parts.size(), "--from '", o.from, "': ", in.z_g.size(), " part blocks, the model has ",
+           parts.size());
+  for (size_t p = 0; p < parts.size(); ++p) {
+    HF_CHECK(in.z_g[p].first == parts[p], "--from '", o.from, "': block ", p, " is '", in.z_g[p].first, "', expected '",
+             parts[p], "' (part_names() order)");
+    HF_CHECK(static_cast<int64_t>(in.z_g[p].second.size()) == g.part_latent(), "--from '", o.from, "': z_g.", parts[p],
+             " has ", in.z_g[p].second.size(), " numbers, the model's part latent has ", g.part_latent());
+  }
+  mesh_vae::LatentFile out = in;
+  std::vector<float> z = in.z();
+  if (!o.resample_part.empty()) {
+    const int64_t part = mesh_vae::part_index(o.resample_part);
+    out.classes = asked.empty() ? in.classes : asked;  // the classes recorded in the latent file unless overridden
+    const mesh_vae::LatentGaussian dist = g.stats->resolve(out.classes);
+    if (dist.fallback) warn(dist.warning);
+    Generator gen(o.seed, 0);
+    z = mesh_vae::resample_part(z, part, g.part_latent(), dist, o.truncation, gen);
+    out.source = "resample";
+    out.resampled_part = o.resample_part;
+    out.seed = o.seed;
+    out.stream = 0;
+    out.truncation = o.truncation;
+    out.mesh.clear();
+  }
+  write_head(g, o.out, z, out);
+  std::cerr << "headforge: wrote " << (fs::path(o.out) / "mesh.obj").string() << " and latent.yaml\n";
+}
+
+void run_generate(const GenerateOptions& o) {
+  HF_CHECK(o.count >= 1, "--count ", o.count, ": expected at least 1");
+  HF_CHECK(o.truncation >= 0.0, "--truncation ", o.truncation, ": expected a value >= 0");
+  HF_CHECK(o.resample_part.empty() || !o.from.empty(), "--resample-part ", o.resample_part,
+           ": needs --from latent.yaml (the head whose other parts are kept)");
+  HF_CHECK(o.from.empty() || !o.count_given, "--count: not with --from (one latent file makes one head)");
+  if (!o.resample_part.empty()) mesh_vae::part_index(o.resample_part);  // an unknown part fails before loading
+  const mesh_vae::ClassRequest asked = parse_classes(o.classes);
+  const mesh_vae::LoadedGeometry g = mesh_vae::load_geometry(o.geometry);
+  if (!o.from.empty()) return generate_from(o, g, asked);
+
+  const mesh_vae::LatentGaussian dist = g.stats->resolve(asked);
+  if (dist.fallback) warn(dist.warning);
+  for (int64_t i = 0; i < o.count; ++i) {
+    Generator gen(o.seed, static_cast<uint64_t>(i));
+    const std::vector<float> z = mesh_vae::sample_latent(dist, o.truncation, gen);
+    mesh_vae::LatentFile latent;
+    latent.source = "generate";
+    latent.classes = dist.classes;
+    latent.seed = o.seed;
+    latent.stream = static_cast<uint64_t>(i);
+    latent.truncation = o.truncation;
+    char name[32];
+    std::snprintf(name, sizeof name, "%04lld", static_cast<long long>(i));
+    const fs::path dir = o.count_given ? fs::path(o.out) / name : fs::path(o.out);
+    write_head(g, dir, z, latent);
+  }
+  std::cerr << "headforge: wrote " << o.count << (o.count == 1 ? " head" : " heads") << " under " << o.out << "\n";
+}
+
+}  // namespace
+
+void register_generate(CLI::App& app) {
+  auto o = std::make_shared<GenerateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "generate", "Generate heads from a trained pipeline: geometry (mesh.obj + latent.yaml) from the geometry model "
+                  "[textures land with a later texture issue]");
+  sub->add_option("--geometry", o->geometry, "The geometry model's checkpoint (headforge train configs/*/geometry.yaml)")
+      ->required();
+  sub->add_option("--out", o->out, "Output folder: mesh.obj and latent.yaml (with --count N: 0000/ ... <N-1>/)")
+      ->required();
+  sub->add_option("--class", o->classes, "label=value, repeatable (e.g. --class age=old --class gender=female)");
+  sub->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  auto* count = sub->add_option("--count", o->count, "Number of heads (one folder each)")->capture_default_str();
+  sub->add_option("--truncation", o->truncation, "Scales the sampling standard deviation")->capture_default_str();
+  sub->add_option("--from", o->from, "A latent.yaml to decode again (or edit with --resample-part)");
+  sub->add_option("--resample-part", o->resample_part,
+                  "With --from: draw this part's latent block anew and keep every other block");
+  sub->callback([o, count] {
+    o->count_given = count->count() > 0;
+    run_generate(*o);
+  });
+}
+
+}  // namespace hf::cli
