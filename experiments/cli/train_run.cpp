@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <iostream>
 
+#include "experiments/stages/geometry_train.h"
 #include "experiments/stages/regression_train.h"
 #include "framework/core/error.h"
 #include "framework/train/trainer.h"
@@ -42,6 +43,12 @@ int run_training(const Config& cfg, const TrainCliOptions& opts) {
     stages::RegressionTrainer trainer(cfg, std::move(t));
     trainer.run();
     std::cout << trainer.run_dir().root().string() << "\n";
+    return 0;
+  }
+  if (stage == "geometry") {
+    auto trainer = stages::GeometryTrainer::create(cfg, std::move(t));
+    trainer->run();
+    std::cout << trainer->run_dir().root().string() << "\n";
     return 0;
   }
   HF_FAIL("train: stage '", stage, "' has no training code yet (its issue has not landed)");

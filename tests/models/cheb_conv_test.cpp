@@ -21,8 +21,9 @@ TEST(ChebConv, NamesFollowPyTorchGeometric) {
   ChebConv conv(small_laplacian(3, 3), 2, 4, 3, g);
   std::vector<std::string> names;
   for (const auto& [n, t] : conv.named_parameters()) names.push_back(n + ":" + t.describe());
-  EXPECT_EQ(names, (std::vector<std::string>{"lins.0.weight:float32[4,2]", "lins.1.weight:float32[4,2]",
-                                             "lins.2.weight:float32[4,2]", "bias:float32[4]"}));
+  // torch's order: the module's own parameter, then its children's.
+  EXPECT_EQ(names, (std::vector<std::string>{"bias:float32[4]", "lins.0.weight:float32[4,2]",
+                                             "lins.1.weight:float32[4,2]", "lins.2.weight:float32[4,2]"}));
   for (float b : conv.bias.to_vector<float>()) EXPECT_EQ(b, 0.f);
   // Xavier-uniform bound sqrt(6 / (2 + 4)) = 1.
   for (float w : conv.weights[1].to_vector<float>()) EXPECT_LE(std::abs(w), 1.f);

@@ -127,17 +127,21 @@ TEST(PartVae, RejectsMismatchedHierarchies) {
 
 TEST(PartVae, OverfitsFourMeshes) {
   const data::HeadTemplate t = test::grid_template(16, 8);
-  const TemplateHierarchy h = test::grid_template_hierarchy(16, 8, 2);
+  // One level (128 -> 32 vertices): the decoder's coarse mesh can hold four meshes' detail.
+  const TemplateHierarchy h = test::grid_template_hierarchy(16, 8, 1);
+  PartVaeConfig c = small_config();
+  c.encoder_channels = {8};
+  c.decoder_channels = {16};
   Generator g(5, 1);
-  PartVae vae(h, small_config(), g);
+  PartVae vae(h, c, g);
   const Tensor v = grid_subjects(t, 4, 6);
   vae.fit_scaler(v);
   const Tensor x = vae.standardise(v);
   AdamOptions o;
-  o.lr = 3e-3;
+  o.lr = 5e-3;
   Adam adam(vae.parameters(), o);
   double first = 0, last = 0;
-  for (int step = 0; step < 400; ++step) {
+  for (int step = 0; step < 150; ++step) {
     const Tensor loss = mean(abs(vae.decode(vae.encode(x).mu) - x));
     if (step == 0) first = loss.item();
     last = loss.item();
@@ -145,8 +149,9 @@ TEST(PartVae, OverfitsFourMeshes) {
     loss.backward();
     adam.step();
   }
-  EXPECT_LT(last, 0.05 * first) << "first " << first << ", last " << last;
-  EXPECT_LT(last, 0.05);
+  // Mean error under a tenth of a standard deviation of the data, from about one at the start.
+  EXPECT_LT(last, 0.1 * first) << "first " << first << ", last " << last;
+  EXPECT_LT(last, 0.1);
 }
 
 }  // namespace

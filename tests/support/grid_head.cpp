@@ -7,6 +7,7 @@
 #include "datasets/dataset/head_dataset.h"
 #include "datasets/dataset/template_h5.h"
 #include "framework/core/error.h"
+#include "framework/core/rng.h"
 #include "framework/io/hdf5/h5file.h"
 
 namespace hf::test {

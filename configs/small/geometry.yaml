@@ -1,0 +1,30 @@
+# The part-based mesh VAE F (spec §2.2, "Small CPU configuration") on a synthetic set on the built-in template:
+#   headforge train configs/small/geometry.yaml data=FILE.h5
+# A few minutes on 2 cores. The paper's per-epoch schedules (C x 1.1, lr x 0.99 over 73 epochs) are scaled to this
+# run's 15 epochs so that C and the learning rate end where the paper's do: control_growth = 1.1^(73/15) = 1.5902
+# (C: 1e-4 -> 0.105), lr_decay = 0.99^(73/15) = 0.9523 (lr x 0.48 over the run).
+defaults: [base.yaml]
+stage: geometry
+model:
+  type: part_vae
+  cheb_k: 4
+  encoder_channels: [8, 16]
+  part_latent: 4
+  decoder_channels: [16, 8]
+  full_factors: [2, 2]
+  part_factors: [2, 2]
+optim:
+  type: adam
+  lr: 0.0008
+schedule:
+  lr_decay: 0.9523
+loss:
+  kl_weight: 0.001
+  control_weight: 0.0001
+  control_growth: 1.5902
+  control_range: 10
+train:
+  epochs: 15
+  batch: 16
+  checkpoint_every: 50
+  keep_last: 2
