@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 
 #include "experiments/stages/geometry_train.h"
@@ -16,6 +17,7 @@
 #include "framework/io/config/training.h"
 #include "framework/io/hdf5/h5file.h"
 #include "framework/ops/ops.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/grid_head.h"
 #include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
@@ -176,6 +178,21 @@ TEST_F(GeometryStageTest, BadDataStopsWithAMessage) {
   test::expect_error([&] { GeometryTrainer::create(cfg, options(cfg, "b")); }, {"nan.h5", "/vertices", "subject s2"});
 }
 
+TEST_F(GeometryStageTest, TrainVerbRunsTheStage) {
+  const auto r = test::run_headforge(
+      "train '" + (kRoot / "configs/small/geometry.yaml").string() + "' data='" + data_.string() +
+          "' model.cheb_k=2 train.epochs=1 train.batch=8 --quiet --out '" + (dir_ / "cli").string() + "'",
+      dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find((dir_ / "cli").string()), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "cli/checkpoints/ckpt-2.h5"));  // 16 training subjects / batch 8
+  const auto bad = test::run_headforge(
+      "train '" + (kRoot / "configs/small/geometry.yaml").string() + "' --quiet --out '" + (dir_ / "x").string() + "'",
+      dir_);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("data=FILE.h5"), std::string::npos) << bad.err;
+}
+
 // Not a check: the small config's seconds per step on a 96 x 44 grid (4224 vertices, the built-in template's size
 // is 4225), for docs/geometry-model.md. Run with --gtest_also_run_disabled_tests.
 TEST_F(GeometryStageTest, DISABLED_SmallConfigStepTime) {
@@ -186,9 +203,13 @@ TEST_F(GeometryStageTest, DISABLED_SmallConfigStepTime) {
                                            "train.checkpoint_every=0"});
   auto t = GeometryTrainer::create(cfg, options(cfg, "big"));
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
   t->run();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("small config, V = 4224, batch 16: %.2f s per step (6 steps, final checkpoint included)\n", s / 6);
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  // CPU seconds tell the cost on a busy machine; wall seconds what a user waits.
+  std::printf("small config, V = 4224, batch 16: %.2f s wall, %.2f s CPU per step (6 steps + final checkpoint)\n",
+              s / 6, cpu / 6);
 }
 
 }  // namespace
