@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 
+#include "datasets/template/builtin_head.h"
 #include "datasets/template/head_template.h"
 #include "datasets/template/ict_template.h"
 #include "framework/core/threads.h"
@@ -417,6 +418,29 @@ void expect_up_consistent(const MeshHierarchy& h, const std::string& what) {
       EXPECT_EQ(t.values[row_start[v]], 1.0);
     }
   }
+}
+
+TEST(HierarchyTiming, BuiltinTemplate) {
+  data::BuiltinHeadOptions o;
+  o.mask_resolution = 64;
+  const data::HeadTemplate t = data::builtin_head_template(o);
+  const auto start = std::chrono::steady_clock::now();
+  const TemplateHierarchy h = build_template_hierarchy(t, {4, 4}, {2, 2});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "builtin (" << t.num_vertices() << " vertices) hierarchy [4,4] / parts [2,2]: " << seconds
+            << " s; levels";
+  for (int64_t n : h.full.num_vertices) std::cout << " " << n;
+  std::cout << "; parts (sub-mesh vertices / labelled)";
+  for (size_t p = 0; p < h.parts.size(); ++p)
+    std::cout << " " << h.parts[p].name << "=" << h.parts[p].vertices.size() << "/"
+              << std::count(t.vertex_part.begin(), t.vertex_part.end(), static_cast<int32_t>(p));
+  std::cout << "\n";
+  const int64_t v0 = t.num_vertices(), v1 = (v0 + 3) / 4;
+  EXPECT_EQ(h.full.num_vertices, (std::vector<int64_t>{v0, v1, (v1 + 3) / 4}));
+  ASSERT_EQ(h.parts.size(), 8u);
+  expect_up_consistent(h.full, "builtin full");
+  for (const PartMesh& p : h.parts) expect_up_consistent(p.hierarchy, "builtin part " + p.name);
+  EXPECT_LT(seconds, 10.0);
 }
 
 TEST(HierarchyTiming, IctFaceKitTemplate) {
