@@ -99,6 +99,7 @@ TemplateHierarchy build_template_hierarchy(const data::HeadTemplate& tmpl, const
     }
   }
   TemplateHierarchy h = build_uncached(tmpl, full_factors, part_factors);
+  if (cache_file.has_parent_path()) std::filesystem::create_directories(cache_file.parent_path());
   write_hierarchy_cache(cache_file, h);
   h.cache_warning = warning;
   return h;

@@ -297,7 +297,7 @@ void expect_same(const MeshHierarchy& a, const MeshHierarchy& b) {
 
 TEST_F(HierarchyCache, SecondCallReadsTheFile) {
   const data::HeadTemplate t = octant_template(3);
-  const auto file = dir_ / "hierarchy.h5";
+  const auto file = dir_ / "cache" / "hierarchy.h5";  // the folder is created
   const TemplateHierarchy built = build_template_hierarchy(t, {4, 4}, {2, 2}, file);
   EXPECT_FALSE(built.from_cache);
   ASSERT_TRUE(std::filesystem::exists(file));
