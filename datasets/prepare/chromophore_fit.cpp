@@ -81,7 +81,7 @@ ChromophoreFit fit_chromophores(const SkinLut& lut, const Rgb& rgb, const Chromo
     for (int tries = 0; tries < 8 && !improved; ++tries) {
       Eigen::Matrix2d a = jtj;
       a.diagonal() += lambda * (jtj.diagonal().array() + 1e-12).matrix();
-      const Vec2 q = pb.clamp(p + a.ldlt().solve(jac.transpose() * r));
+      const Vec2 q = pb.clamp(p + a.inverse() * (jac.transpose() * r));
       const double c = cost(q);
       if (c < best) {
         improved = true;

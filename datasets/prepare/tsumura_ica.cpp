@@ -47,11 +47,27 @@ double percentile(std::vector<double> v, double p) {
   return v[i] + (pos - double(i)) * (v[j] - v[i]);
 }
 
+// Eigen-decomposition of a symmetric 2x2 matrix in closed form (ascending eigenvalues, orthonormal columns);
+// closed form rather than Eigen's solver, whose dynamic-size internals trip GCC 12's AVX-512 maybe-uninitialized.
+struct SymEigen2 {
+  Vec2 values;
+  Mat2 vectors;
+};
+SymEigen2 sym_eigen2(const Mat2& m) {
+  const double a = m(0, 0), b = 0.5 * (m(0, 1) + m(1, 0)), c = m(1, 1);
+  const double mean = 0.5 * (a + c), radius = std::hypot(0.5 * (a - c), b);
+  const double theta = 0.5 * std::atan2(2.0 * b, a - c);  // direction of the larger eigenvalue
+  SymEigen2 e;
+  e.values = Vec2(mean - radius, mean + radius);
+  e.vectors << -std::sin(theta), std::cos(theta), std::cos(theta), std::sin(theta);
+  return e;
+}
+
 // Symmetric decorrelation W <- (W W^T)^(-1/2) W.
 Mat2 decorrelate(const Mat2& w) {
-  Eigen::SelfAdjointEigenSolver<Mat2> es(w * w.transpose());
-  const Mat2 inv_sqrt = es.eigenvectors() * es.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal() *
-                        es.eigenvectors().transpose();
+  const SymEigen2 es = sym_eigen2(w * w.transpose());
+  const Mat2 inv_sqrt =
+      es.vectors * es.values.cwiseInverse().cwiseSqrt().asDiagonal() * es.vectors.transpose();
   return inv_sqrt * w;
 }
 
@@ -141,12 +157,12 @@ TsumuraIca fit_tsumura_ica(const std::vector<Tensor>& C_linear, const std::vecto
   Mat2 cov = Mat2::Zero();
   for (const Vec2& x : u) cov += (x - mean) * (x - mean).transpose();
   cov *= inv_n;
-  Eigen::SelfAdjointEigenSolver<Mat2> pca(cov);
-  const Vec2 lambda = pca.eigenvalues();
+  const SymEigen2 pca = sym_eigen2(cov);
+  const Vec2 lambda = pca.values;
   HF_CHECK(lambda(1) > 1e-14 && lambda(0) > 1e-9 * lambda(1),
            "fit_tsumura_ica: the skin pixels vary along fewer than two colour directions once shading is removed ",
            "(covariance eigenvalues ", lambda(0), ", ", lambda(1), "); ICA needs two pigments");
-  const Mat2 whiten = lambda.cwiseInverse().cwiseSqrt().asDiagonal() * pca.eigenvectors().transpose();
+  const Mat2 whiten = lambda.cwiseInverse().cwiseSqrt().asDiagonal() * pca.vectors.transpose();
   std::vector<Vec2> z(count);
   for (size_t j = 0; j < count; ++j) z[j] = whiten * (u[j] - mean);
 
@@ -177,7 +193,7 @@ TsumuraIca fit_tsumura_ica(const std::vector<Tensor>& C_linear, const std::vecto
 
   // Step 5: mixing vectors (u - mean = A s), signed so that red is the least absorbed channel (true of both
   // pigments), labelled by shape: hemoglobin absorbs green relatively more than blue, melanin the reverse.
-  Mat2 mixing = pca.eigenvectors() * lambda.cwiseSqrt().asDiagonal() * w.transpose();
+  Mat2 mixing = pca.vectors * lambda.cwiseSqrt().asDiagonal() * w.transpose();
   Vec3 shape[2];
   for (int k = 0; k < 2; ++k) {
     shape[k] = q * mixing.col(k);
@@ -204,7 +220,7 @@ TsumuraIca fit_tsumura_ica(const std::vector<Tensor>& C_linear, const std::vecto
     normal += x * x.transpose();
     rhs += x * (v[j].sum() / 3.0);
   }
-  const Vec3 lift = normal.ldlt().solve(rhs);
+  const Vec3 lift = normal.inverse() * rhs;  // 3x3: closed-form inverse
   const Vec3 ones(1.0, 1.0, 1.0);
   Vec3 sigma_m = shape[mel] + lift(0) * ones, sigma_h = shape[hemo] + lift(1) * ones;
   Vec3 bias = q * mean + lift(2) * ones;
