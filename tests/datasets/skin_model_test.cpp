@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -28,9 +30,12 @@ TEST(SkinModel, CalibrationPointOfTheNote) {
   const SkinModel model;
   const double melanin[] = {0.01, 0.03, 0.06, 0.11, 0.16, 0.25, 0.35, 0.43};
   const double want_ita[] = {69, 51, 30, 4, -18, -45, -58, -64};
+  std::printf("  C_m     L*      a*      b*      ITA    category\n");
   for (int i = 0; i < 8; ++i) {
     const Lab lab = lab_of(model, {melanin[i], 0.7, 0.02, 0.75});
     const double ita = ita_degrees(lab[0], lab[2]);
+    std::printf("  %4.0f%%  %6.2f  %6.2f  %6.2f  %6.1f  %s\n", 100 * melanin[i], lab[0], lab[1], lab[2], ita,
+                ita_category(ita).c_str());
     EXPECT_NEAR(ita, want_ita[i], 2.0) << "C_m = " << melanin[i];
     EXPECT_GE(lab[2], 10.0) << "b* of C_m = " << melanin[i];
     EXPECT_LE(lab[2], 22.0) << "b* of C_m = " << melanin[i];
@@ -184,6 +189,9 @@ TEST(SkinLut, WithinOneLevelOf255OfTheExactModel) {
     const Chromophores c{um * um, gen.uniform(), ub * ub * kBloodMax, gen.uniform()};
     worst = std::max(worst, max_abs_diff(lut.srgb(c), model.srgb(c)));
   }
+  std::printf("  LUT %dx%dx%dx%d: worst sRGB error over 3000 random points %.5f (%.2f / 255)\n",
+              lut.options().melanin_samples, lut.options().eumelanin_samples, lut.options().blood_samples,
+              lut.options().oxygenation_samples, worst, worst * 255.0);
   EXPECT_LT(worst, 1.0 / 255.0);
   // At grid nodes the table is the model (up to float storage).
   EXPECT_LT(max_abs_diff(lut.srgb({0.0, 0.0, 0.0, 0.0}), model.srgb({0.0, 0.0, 0.0, 0.0})), 1e-6);
@@ -222,6 +230,23 @@ TEST(SkinLut, RenderMatchesPointLookupsAndIsThreadIndependent) {
   const Rgb want0 = lut.srgb({mel[0], kDefaultEumelaninShare, blood[0], 0.75});
   EXPECT_FLOAT_EQ(d[0], float(want0[0]));
   test::expect_same_for_1_and_4_threads([&] { return lut.render_srgb(M, E, B, O).to_vector<float>(); });
+}
+
+// Prints the cost synth pays (informational; the assertion only guards against a pathological slowdown).
+TEST(SkinLut, BuildAndRenderCost) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const SkinLut lut;
+  const auto t1 = clock::now();
+  const Tensor M = Tensor::full({128, 128}, 0.1), B = Tensor::full({128, 128}, 0.03);
+  const int renders = 20;
+  for (int i = 0; i < renders; ++i) lut.render_srgb(M, Tensor(), B, 0.75);
+  const auto t2 = clock::now();
+  const double build_s = std::chrono::duration<double>(t1 - t0).count();
+  const double render_ms = 1e3 * std::chrono::duration<double>(t2 - t1).count() / renders;
+  std::printf("  LUT build %.3f s, render of a 128x128 map %.2f ms (%d threads)\n", build_s, render_ms,
+              num_threads());
+  EXPECT_LT(render_ms, 1000.0);
 }
 
 TEST(SkinLut, RenderRejectsBadMaps) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "framework/core/error.h"
@@ -104,15 +105,18 @@ TEST(TsumuraIca, RecoversBeerLambertPigmentsUnderShading) {
 // C_m, C_h -> the two-layer Kubelka-Munk model -> linear RGB, then shading. The pigments mix nonlinearly here
 // (melanin screens the blood), so the linear density model holds only approximately; in lightly pigmented skin
 // (OMLC: C_m 1.3-6.3 %), the regime Tsumura worked in, ICA still recovers the fractions (correlation > 0.95).
-// Over darker, wider ranges it degrades (docs/datasets-skin.md gives the measured figures).
-TEST(TsumuraIca, RecoversSkinModelChromophoresUnderShading) {
+// Over darker, wider ranges it degrades; the second case prints that figure (docs/datasets-skin.md).
+struct KmCorrelation {
+  double melanin, blood;
+};
+KmCorrelation skin_model_recovery(double melanin_min, double melanin_span, double blood_min, double blood_span) {
   const Truth truth = make_truth(2);
   const SkinLut lut(SkinModel(), {32, 2, 16, 2});
   std::vector<float> mel(kTexels), blood(kTexels);
   for (int64_t i = 0; i < kTexels; ++i) {
     const double sparse = std::pow(1.0 - std::exp(-truth.hemoglobin[i]), 3.0);  // uniform cubed: blotchy
-    mel[i] = float(0.01 + 0.05 * truth.melanin[i]);
-    blood[i] = float(0.005 + 0.03 * sparse);
+    mel[i] = float(melanin_min + melanin_span * truth.melanin[i]);
+    blood[i] = float(blood_min + blood_span * sparse);
   }
   const Tensor srgb = lut.render_srgb(Tensor::from_vector(mel, {kSize, kSize}), Tensor(),
                                       Tensor::from_vector(blood, {kSize, kSize}), 0.75);
@@ -123,9 +127,21 @@ TEST(TsumuraIca, RecoversSkinModelChromophoresUnderShading) {
   const Tensor C = Tensor::from_vector(c, {3, kSize, kSize});
   const TsumuraIca model = fit_tsumura_ica({C}, {}, 5);
   const Tensor D = pigment_density_maps(model, C);
-  std::vector<double> mel_d(mel.begin(), mel.end()), blood_d(blood.begin(), blood.end());
-  EXPECT_GT(correlation(channel(D, 0), mel_d), 0.95);
-  EXPECT_GT(correlation(channel(D, 1), blood_d), 0.95);
+  const KmCorrelation r{correlation(channel(D, 0), std::vector<double>(mel.begin(), mel.end())),
+                        correlation(channel(D, 1), std::vector<double>(blood.begin(), blood.end()))};
+  std::printf("  C_m %.0f-%.0f %%, C_h %.1f-%.1f %%: correlation melanin %.4f, hemoglobin %.4f\n", 100 * melanin_min,
+              100 * (melanin_min + melanin_span), 100 * blood_min, 100 * (blood_min + blood_span), r.melanin, r.blood);
+  return r;
+}
+
+TEST(TsumuraIca, RecoversSkinModelChromophoresUnderShading) {
+  const KmCorrelation light = skin_model_recovery(0.01, 0.05, 0.005, 0.03);
+  EXPECT_GT(light.melanin, 0.95);
+  EXPECT_GT(light.blood, 0.95);
+  const KmCorrelation darker = skin_model_recovery(0.05, 0.15, 0.01, 0.04);
+  EXPECT_LT(darker.melanin, light.melanin);  // the documented degradation is real
+  EXPECT_GT(darker.melanin, 0.7);
+  EXPECT_GT(darker.blood, 0.7);
 }
 
 TEST(TsumuraIca, InvariantToGlobalIntensityScale) {
