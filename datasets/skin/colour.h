@@ -37,7 +37,7 @@ double ita_degrees(double L, double b);
 enum class ItaCategory { very_light, light, intermediate, tan, brown, dark };
 inline constexpr int kItaCategoryCount = 6;
 // Spec §9.3 bands (Del Bino & Bernerd 2013): > 55 very light, 41-55 light, 28-41 intermediate, 10-28 tan,
-// -30-10 brown, < -30 dark. A value on a boundary goes to the lighter band's lower edge (e.g. 55 -> light).
+// -30-10 brown, < -30 dark. A value on a boundary goes to the darker band (55 -> light, -30 -> dark).
 ItaCategory ita_category_of(double ita);
 const char* ita_category_name(ItaCategory category);  // "very light", "light", ..., "dark"
 std::string ita_category(double ita);
