@@ -185,24 +185,28 @@ Rgb SkinLut::srgb(const Chromophores& c) const {
   const Axis ae = axis_of(grid_coord(c.eumelanin_share, 1.0, ne, false), ne);
   const Axis ab = axis_of(grid_coord(c.blood, o.blood_max, nb, true), nb);
   const Axis ag = axis_of(grid_coord(c.oxygenation, 1.0, ng, false), ng);
+  // Strides of the four axes; an axis with one sample has no upper neighbour (stride 0, weight 0).
+  const size_t sg = 3, sb = size_t(ng) * sg, se = size_t(nb) * sb, sm = size_t(ne) * se;
+  const size_t step[4] = {sm, ne > 1 ? se : 0, sb, ng > 1 ? sg : 0};
+  const float* base = &table_[size_t(am.i0) * sm + size_t(ae.i0) * se + size_t(ab.i0) * sb + size_t(ag.i0) * sg];
+  const float wm[2] = {1.f - am.w1, am.w1}, we[2] = {1.f - ae.w1, ae.w1}, wb[2] = {1.f - ab.w1, ab.w1},
+              wg[2] = {1.f - ag.w1, ag.w1};
   float acc[3] = {0.f, 0.f, 0.f};
-  for (int dm = 0; dm < (nm > 1 ? 2 : 1); ++dm) {
-    const float wm = dm ? am.w1 : 1.f - am.w1;
-    for (int de = 0; de < (ne > 1 ? 2 : 1); ++de) {
-      const float we = wm * (de ? ae.w1 : 1.f - ae.w1);
-      for (int db = 0; db < (nb > 1 ? 2 : 1); ++db) {
-        const float wb = we * (db ? ab.w1 : 1.f - ab.w1);
-        for (int dg = 0; dg < (ng > 1 ? 2 : 1); ++dg) {
-          const float w = wb * (dg ? ag.w1 : 1.f - ag.w1);
-          const float* t =
-              &table_[(((size_t(am.i0 + dm) * ne + (ae.i0 + de)) * nb + (ab.i0 + db)) * ng + (ag.i0 + dg)) * 3];
+  for (int dm = 0; dm < 2; ++dm)
+    for (int de = 0; de < 2; ++de) {
+      const float wme = wm[dm] * we[de];
+      for (int db = 0; db < 2; ++db) {
+        const float wmeb = wme * wb[db];
+        const float* row = base + dm * step[0] + de * step[1] + db * step[2];
+        for (int dg = 0; dg < 2; ++dg) {
+          const float w = wmeb * wg[dg];
+          const float* t = row + dg * step[3];
           acc[0] += w * t[0];
           acc[1] += w * t[1];
           acc[2] += w * t[2];
         }
       }
     }
-  }
   return {clamp01(acc[0]), clamp01(acc[1]), clamp01(acc[2])};
 }
 
