@@ -175,7 +175,9 @@ void write_grid_dataset(const std::filesystem::path& file, int64_t nx, int64_t n
   std::vector<std::string> ids;
   std::vector<uint8_t> split;
   for (int64_t s = 0; s < S; ++s) {
-    ids.push_back("s" + std::to_string(s));
+    std::string id = "s";  // not "s" + to_string: GCC 12 warns falsely (-Wrestrict) on that form
+    id += std::to_string(s);
+    ids.push_back(id);
     split.push_back(test_every > 0 && s % test_every == test_every - 1 ? 1 : 0);
   }
   io::write_hdf5_atomically(file, [&](io::H5File& f) {
