@@ -99,6 +99,8 @@ void run_generate(const GenerateOptions& o) {
   HF_CHECK(o.resample_part.empty() || !o.from.empty(), "--resample-part ", o.resample_part,
            ": needs --from latent.yaml (the head whose other parts are kept)");
   HF_CHECK(o.from.empty() || !o.count_given, "--count: not with --from (one latent file makes one head)");
+  HF_CHECK(o.from.empty() || o.classes.empty() || !o.resample_part.empty(),
+           "--class: with --from it only applies to --resample-part (the stored latent is decoded as it is)");
   if (!o.resample_part.empty()) mesh_vae::part_index(o.resample_part);  // an unknown part fails before loading
   const mesh_vae::ClassRequest asked = parse_classes(o.classes);
   const mesh_vae::LoadedGeometry g = mesh_vae::load_geometry(o.geometry);

@@ -300,6 +300,12 @@ TEST_F(GeometryVerbs, ResamplePartKeepsEveryOtherBlockBitIdentical) {
   r = run_headforge("generate " + geometry() + " --resample-part nose --out '" + out("bad").string() + "'", kRoot);
   EXPECT_EQ(r.code, 1);
   EXPECT_HAS(r.err, "--from");
+  r = run_headforge("generate " + geometry() + " --from '" + (out("base") / "latent.yaml").string() +
+                        "' --class age=young --out '" + out("bad").string() + "'",
+                    kRoot);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(r.err, "--resample-part");
+  EXPECT_FALSE(fs::exists(out("bad")));
 }
 
 TEST_F(GeometryVerbs, EvalReconstructionJson) {
