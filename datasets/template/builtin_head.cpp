@@ -85,10 +85,10 @@ struct HeadShape {
   double bridge_r0 = 0.55, bridge_r1 = 0.9, tip_r = 0.95;
   V3 ala_c{1.25, -4.3, 9.55};
   double ala_r = 0.75;
-  V3 upper_lip_c{0, -6.3, 9.1}, upper_lip_r{2.0, 0.5, 0.55};
-  V3 lower_lip_c{0, -7.35, 8.9}, lower_lip_r{1.8, 0.55, 0.6};
+  V3 upper_lip_c{0, -6.3, 9.15}, upper_lip_r{2.0, 0.5, 0.62};
+  V3 lower_lip_c{0, -7.35, 8.95}, lower_lip_r{1.8, 0.55, 0.68};
   double mouth_y = -6.85, mouth_half_width = 2.1;
-  V3 ear_c{7.2, -2.4, -1.3}, ear_r{1.0, 3.0, 1.7};
+  V3 ear_c{7.3, -2.4, -1.3}, ear_r{1.1, 3.1, 1.75};
   double ear_tilt = 0.3, ear_scale = 1.0, ear_out = 0.0;
 };
 
@@ -97,7 +97,7 @@ double head_sdf(V3 p, const HeadShape& s) {
   double d = sd_ellipsoid(p, s.cranium_c, s.cranium_r);
   d = smin(d, sd_ellipsoid(p, s.occiput_c, s.occiput_r), 2.0);
   d = smin(d, sd_ellipsoid(p, s.face_c, s.face_r), 2.0);
-  d = smin(d, sd_ellipsoid(p, s.muzzle_c, s.muzzle_r), 2.5);
+  d = smin(d, sd_ellipsoid(p, s.muzzle_c, s.muzzle_r), 3.2);
   d = smin(d, sd_round_cone(m, s.gonion, s.jaw_front, s.jaw_r0, s.jaw_r1), 3.0);
   d = smin(d, sd_ellipsoid(p, s.chin_c, s.chin_r), 2.0);
   {  // neck: a vertical elliptic cylinder below neck_top
@@ -109,15 +109,15 @@ double head_sdf(V3 p, const HeadShape& s) {
     d = smin(d, std::max(side, p.y - s.neck_top), 3.5);
   }
   d = smin(d, sd_ellipsoid(m, s.zygoma_c, s.zygoma_r), 1.2);
-  d = smin(d, sd_ellipsoid(m, s.cheek_c, s.cheek_r), 2.0);
+  d = smin(d, sd_ellipsoid(m, s.cheek_c, s.cheek_r), 2.6);
   d = smin(d, sd_round_cone(m, s.brow_mid, s.brow_side, s.brow_r, s.brow_r * 0.8), 1.0);
   d = smax(d, -sd_ellipsoid(m, s.socket_c, s.socket_r), 0.8);
   d = smin(d, len(m - s.eye_c) - s.eye_r, 0.35);
   d = smin(d, sd_round_cone(p, s.nasion, s.nose_tip, s.bridge_r0, s.bridge_r1), 0.8);
   d = smin(d, len(p - s.nose_tip) - s.tip_r, 0.5);
   d = smin(d, len(m - s.ala_c) - s.ala_r, 0.5);
-  d = smin(d, sd_ellipsoid(p, s.upper_lip_c, s.upper_lip_r), 0.45);
-  d = smin(d, sd_ellipsoid(p, s.lower_lip_c, s.lower_lip_r), 0.45);
+  d = smin(d, sd_ellipsoid(p, s.upper_lip_c, s.upper_lip_r), 0.35);
+  d = smin(d, sd_ellipsoid(p, s.lower_lip_c, s.lower_lip_r), 0.35);
   // The line between the lips: a thin carved slit.
   d = smax(d, -sd_ellipsoid(p, {0, s.mouth_y, s.upper_lip_c.z + 0.6}, {s.mouth_half_width, 0.09, 1.0}), 0.12);
   {  // ears: a tilted flattened ellipsoid with a carved bowl (concha) on its outer side
@@ -512,15 +512,19 @@ void random_part_mode(const std::vector<V3>& pos, const std::vector<V3>& normals
   double rms = 0;
   for (int32_t i : members) rms += dot(pos[static_cast<size_t>(i)] - mean, pos[static_cast<size_t>(i)] - mean);
   rms = std::sqrt(rms / static_cast<double>(members.size()));
-  const bool bilateral = std::abs(mean.x) < 0.5 && std::abs(c.x) > 0.5;  // e.g. ears, cheeks: mirror the bump
   const double sigma = std::max(1.0, rms / 3.0);
   const double amp = (gen.uniform() < 0.5 ? -1.0 : 1.0) * (0.2 + 0.15 * gen.uniform());
+  // The bump and its mirror image (so every mode is symmetric), scaled to a peak of 1.
+  const V3 cm{-c.x, c.y, c.z};
+  std::vector<double> weight(pos.size());
+  double peak = 0;
   for (size_t i = 0; i < pos.size(); ++i) {
-    double w = std::exp(-dot(pos[i] - c, pos[i] - c) / (2 * sigma * sigma));
-    if (bilateral) {
-      const V3 cm{-c.x, c.y, c.z};
-      w += std::exp(-dot(pos[i] - cm, pos[i] - cm) / (2 * sigma * sigma));
-    }
+    weight[i] = std::exp(-dot(pos[i] - c, pos[i] - c) / (2 * sigma * sigma)) +
+                std::exp(-dot(pos[i] - cm, pos[i] - cm) / (2 * sigma * sigma));
+    peak = std::max(peak, weight[i]);
+  }
+  for (size_t i = 0; i < pos.size(); ++i) {
+    const double w = weight[i] / peak;
     for (int d = 0; d < 3; ++d) {
       const double n = d == 0 ? normals[i].x : d == 1 ? normals[i].y : normals[i].z;
       out[i * 3 + static_cast<size_t>(d)] = static_cast<float>(amp * w * n);
@@ -787,24 +791,14 @@ HeadTemplate builtin_head_template(const BuiltinHeadOptions& o) {
     });
   }
 
-  // Identity basis: named modes as the surface displacement between the perturbed and the base shape along the same
-  // rays (crown and neck-cut vertices included), then random per-part bumps along the normals.
+  // Identity basis: named modes as the normal component of the surface displacement between the perturbed and the
+  // base shape along the same rays (crown and neck-cut vertices included), then random per-part bumps along the
+  // normals.
   {
     const std::vector<std::string> names = builtin_identity_mode_names(o);
     const int64_t K = static_cast<int64_t>(names.size()), V = mesh.num_vertices();
     t.identity_basis = Tensor::zeros({K, V, 3}, DType::f32);
     float* basis = t.identity_basis.data<float>();
-    const auto& modes = named_modes();
-    for (size_t k = 0; k < modes.size(); ++k) {
-      HeadShape s = shape;
-      modes[k].apply(s);
-      const std::vector<V3> moved = grid_positions(g, s, &pos);
-      for (int64_t v = 0; v < V; ++v) {
-        const V3 d = moved[static_cast<size_t>(v)] - pos[static_cast<size_t>(v)];
-        float* o3 = basis + (static_cast<int64_t>(k) * V + v) * 3;
-        o3[0] = static_cast<float>(d.x), o3[1] = static_cast<float>(d.y), o3[2] = static_cast<float>(d.z);
-      }
-    }
     std::vector<V3> normals(pos.size(), V3{});
     for (const auto& f : mesh.faces) {
       const V3 n = cross(pos[static_cast<size_t>(f[1])] - pos[static_cast<size_t>(f[0])],
@@ -812,6 +806,19 @@ HeadTemplate builtin_head_template(const BuiltinHeadOptions& o) {
       for (int k = 0; k < 3; ++k) normals[static_cast<size_t>(f[k])] = normals[static_cast<size_t>(f[k])] + n;
     }
     for (V3& n : normals) n = n * (1.0 / std::max(len(n), 1e-12));
+    const auto& modes = named_modes();
+    for (size_t k = 0; k < modes.size(); ++k) {
+      HeadShape s = shape;
+      modes[k].apply(s);
+      const std::vector<V3> moved = grid_positions(g, s, &pos);
+      for (int64_t v = 0; v < V; ++v) {
+        // Only the normal part: where a ray grazes the surface, the move along the ray is mostly sliding.
+        const V3 n = normals[static_cast<size_t>(v)];
+        const V3 d = n * dot(moved[static_cast<size_t>(v)] - pos[static_cast<size_t>(v)], n);
+        float* o3 = basis + (static_cast<int64_t>(k) * V + v) * 3;
+        o3[0] = static_cast<float>(d.x), o3[1] = static_cast<float>(d.y), o3[2] = static_cast<float>(d.z);
+      }
+    }
     int64_t k = static_cast<int64_t>(modes.size());
     for (int p = 0; p < static_cast<int>(part_names().size()); ++p)
       for (int r = 0; r < o.random_modes_per_part; ++r, ++k) {
