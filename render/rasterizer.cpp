@@ -172,6 +172,34 @@ Fragments rasterize(const io::TriMesh& mesh, const Camera& camera, int64_t width
 
 Tensor render_mesh(const io::TriMesh& mesh, const Camera& camera, const Light& light, const Tensor* texture,
                    const RenderSettings& settings) {
+  HF_CHECK(settings.supersample >= 1 && settings.supersample <= 16, "render: supersample must be in 1..16, got ",
+           settings.supersample);
+  if (settings.supersample > 1) {
+    // Render k times larger in linear light, then box-filter each k x k block and encode.
+    const int64_t k = settings.supersample, W = settings.width, H = settings.height;
+    RenderSettings big = settings;
+    big.supersample = 1;
+    big.width = W * k;
+    big.height = H * k;
+    big.output_srgb = false;
+    for (int c = 0; c < 3; ++c)
+      if (settings.output_srgb) big.background[static_cast<size_t>(c)] = static_cast<float>(io::srgb_to_linear(settings.background[static_cast<size_t>(c)]));
+    const Tensor hi = render_mesh(mesh, camera, light, texture, big);
+    const float* h = hi.data<float>();
+    Tensor out = Tensor::empty({3, H, W}, DType::f32);
+    float* o = out.data<float>();
+    parallel_for(H, [&](int64_t r) {
+      for (int64_t c = 0; c < 3; ++c)
+        for (int64_t x = 0; x < W; ++x) {
+          double sum = 0;
+          for (int64_t dy = 0; dy < k; ++dy)
+            for (int64_t dx = 0; dx < k; ++dx) sum += h[(c * H * k + r * k + dy) * W * k + x * k + dx];
+          const double lin = sum / static_cast<double>(k * k);
+          o[(c * H + r) * W + x] = static_cast<float>(settings.output_srgb ? io::linear_to_srgb(lin) : lin);
+        }
+    });
+    return out;
+  }
   const int64_t W = settings.width, H = settings.height, V = mesh.num_vertices();
   std::vector<double> texels;  // linear albedo, [3, TH, TW]
   int64_t TH = 0, TW = 0;

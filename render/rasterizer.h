@@ -43,6 +43,7 @@ struct RenderSettings {
   bool output_srgb = true;           // encode the shaded linear result to sRGB (for viewing)
   bool smooth_normals = true;        // interpolate area-weighted vertex normals; false: flat face normals
   Tensor vertex_colors;              // optional float32 [V, 3] linear albedo per vertex (ignored with a texture)
+  int64_t supersample = 1;           // k > 1: shade k x k samples per pixel and average them in linear light
 };
 
 // Per-pixel visibility: which triangle covers each pixel centre and where inside it.

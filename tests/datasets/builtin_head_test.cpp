@@ -311,6 +311,7 @@ TEST(BuiltinHead, Figures) {
   const int64_t size = dir ? 320 : 64;
   render::RenderSettings s;
   s.width = s.height = size;
+  s.supersample = dir ? 3 : 1;
   std::vector<Tensor> views;
   for (const float yaw : {0.f, -40.f, -90.f}) {
     const render::Camera cam = render::orbit_camera({0.f, -1.5f, 0.f}, 95.f, yaw, 5.f, 20.f);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "framework/core/threads.h"
+#include "framework/io/image/image.h"
 #include "tests/support/op_check.h"
 
 namespace hf::render {
@@ -130,6 +131,29 @@ TEST(Rasterizer, ShadingAndTexture) {
   // Without texture: the base colour, shaded.
   const Tensor plain = render_mesh(one_triangle(), square_camera(1.f), light, nullptr, s);
   EXPECT_NEAR(plain.to_vector<float>()[7 * 8], s.base_color[0] * 0.7f, 1e-5);
+}
+
+TEST(Rasterizer, SupersamplingAveragesInLinearLight) {
+  // One pixel over [-1, 1]^2, half covered by a white triangle on a black background: with 4x4 samples its linear
+  // value is the share of the 16 sample centres the triangle covers (as the 4x4 visibility buffer counts them).
+  RenderSettings s;
+  s.width = s.height = 1;
+  s.background = {0.f, 0.f, 0.f};
+  s.base_color = {1.f, 1.f, 1.f};
+  Light light;
+  light.direction = {0.f, 0.f, 1.f};
+  light.ambient = 0.f;
+  light.intensity = 1.f;
+  s.supersample = 4;
+  s.output_srgb = false;
+  const Fragments f = rasterize(one_triangle(), square_camera(1.f), 4, 4);
+  const double share = static_cast<double>(f.covered_pixels()) / 16;
+  EXPECT_NEAR(render_mesh(one_triangle(), square_camera(1.f), light, nullptr, s).to_vector<float>()[0], share, 1e-6);
+  s.output_srgb = true;
+  EXPECT_NEAR(render_mesh(one_triangle(), square_camera(1.f), light, nullptr, s).to_vector<float>()[0],
+              io::linear_to_srgb(share), 1e-6);
+  s.supersample = 0;
+  test::expect_error([&] { render_mesh(one_triangle(), square_camera(1.f), light, nullptr, s); }, {"supersample"});
 }
 
 TEST(Rasterizer, SameImageForAnyThreadCount) {
