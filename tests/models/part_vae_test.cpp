@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "datasets/template/builtin_head.h"
 #include "framework/ops/ops.h"
 #include "framework/optim/adam.h"
 #include "tests/support/grid_head.h"
@@ -152,6 +153,29 @@ TEST(PartVae, OverfitsFourMeshes) {
   // Mean error under a tenth of a standard deviation of the data, from about one at the start.
   EXPECT_LT(last, 0.1 * first) << "first " << first << ", last " << last;
   EXPECT_LT(last, 0.1);
+}
+
+TEST(PartVae, BuildsOnTheBuiltinTemplate) {
+  data::BuiltinHeadOptions bo;
+  bo.mask_resolution = 64;  // masks play no part here
+  const data::HeadTemplate t = data::builtin_head_template(bo);
+  PartVaeConfig c;  // the small config's architecture
+  c.cheb_k = 4;
+  c.encoder_channels = {8, 16};
+  c.part_latent = 4;
+  c.decoder_channels = {16, 8};
+  const TemplateHierarchy h = build_template_hierarchy(t, c.full_factors, c.part_factors);
+  Generator g(6, 1);
+  PartVae vae(h, c, g);
+  EXPECT_EQ(vae.num_parts(), 8);
+  EXPECT_EQ(vae.latent_dim(), 32);
+  const Tensor x = Tensor::randn({2, t.num_vertices(), 3}, g);
+  const auto e = vae.encode(x);
+  const Tensor out = vae.decode(e.mu);
+  EXPECT_EQ(out.shape(), (Shape{2, t.num_vertices(), 3}));
+  mean(abs(out - x)).backward();
+  EXPECT_TRUE(vae.decoder().fc->weight.grad().defined());
+  EXPECT_TRUE(vae.encoders()[6]->mu->weight.grad().defined());  // nose
 }
 
 }  // namespace
