@@ -1,9 +1,10 @@
-// The template named by a command-line spec (issue 5): ICT-FaceKit folder or scan-set folder.
+// The template named by a command-line spec (issue 5): the built-in head, an ICT-FaceKit folder or a scan-set folder.
 #include "datasets/template/load_template.h"
 
 #include <filesystem>
 
 #include "datasets/scan_set/scan_set.h"
+#include "datasets/template/builtin_head.h"
 #include "datasets/template/ict_template.h"
 #include "framework/core/error.h"
 
@@ -12,6 +13,11 @@ namespace hf::data {
 namespace fs = std::filesystem;
 
 HeadTemplate load_template(const std::string& spec, int64_t mask_res) {
+  if (spec == "builtin") {
+    BuiltinHeadOptions options;
+    options.mask_resolution = mask_res;
+    return builtin_head_template(options);
+  }
   const fs::path dir(spec);
   std::error_code ec;
   HF_CHECK(fs::is_directory(dir, ec), "template '", spec, "': expected 'builtin', an ICT-FaceKit folder or a scan-set ",

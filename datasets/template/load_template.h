@@ -8,8 +8,8 @@
 
 namespace hf::data {
 
-// spec: "builtin" | a folder with ICT-FaceKit's files | a scan-set folder (with manifest.yaml). mask_res is the
-// resolution of the masks an ICT template is rasterised at (a scan set's masks come as stored). Anything else is an
+// spec: "builtin" (builtin_head_template) | a folder with ICT-FaceKit's files | a scan-set folder (with
+// manifest.yaml). mask_res is the resolution the built-in and ICT masks are made at (a scan set's come as stored). Anything else is an
 // hf::Error naming the spec and the three accepted forms.
 HeadTemplate load_template(const std::string& spec, int64_t mask_res = 512);
 

@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 
+#include "datasets/template/template_checks.h"
 #include "datasets/template/uv_raster.h"
 #include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
@@ -114,6 +116,19 @@ TEST(IctTemplate, TopologyIsAManifoldWithFourBoundaryLoops) {
   }
   EXPECT_EQ(loops, 4);  // the eye openings, the mouth opening, the neck rim
   EXPECT_EQ(boundary.size(), 212u);
+}
+
+TEST(IctTemplate, PassesTheTemplateChecks) {
+  HF_REQUIRE_SHARED(shared);
+  TemplateCheckOptions o;
+  o.expected_boundary_loops = 4;
+  o.paired_parts = {"cheeks", "ears", "eyes"};
+  const TemplateReport r = check_template(staged_template(shared), o);
+  EXPECT_TRUE(r.problems().empty()) << r.summary();
+  EXPECT_EQ(r.uv.overlapping_face_pairs, 0);
+  EXPECT_EQ(r.topology.misoriented_edges, 0);
+  EXPECT_EQ(r.topology.non_manifold_vertices, 0);
+  std::cout << r.summary() << "\n";
 }
 
 TEST(IctTemplate, AtlasIsInTheUnitSquareWithoutOverlaps) {

@@ -65,6 +65,13 @@ TEST_F(LoadTemplate, ImportedScanSet) {
   EXPECT_EQ(t.attribution, o.attribution);
 }
 
+TEST_F(LoadTemplate, Builtin) {
+  const HeadTemplate t = load_template("builtin", 64);
+  EXPECT_EQ(t.name, "builtin");
+  EXPECT_EQ(t.masks.size(1), 64);
+  EXPECT_NO_THROW(validate_template(t));
+}
+
 TEST_F(LoadTemplate, BadSpecs) {
   expect_error([&] { load_template((dir_ / "nowhere").string()); }, {"nowhere", "builtin", "ICT-FaceKit", "scan-set"});
   expect_error([&] { load_template(dir_.string()); }, {dir_.string(), "manifest.yaml", "head_neutral.obj"});
