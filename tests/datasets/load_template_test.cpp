@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "datasets/scan_set/import_scan.h"
 #include "datasets/scan_set/scan_set.h"
 #include "datasets/template/ict_template.h"
+#include "datasets/template/template_checks.h"
 #include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
 
@@ -63,6 +66,15 @@ TEST_F(LoadTemplate, ImportedScanSet) {
   EXPECT_EQ(t.name, "LeePerrySmith");
   EXPECT_EQ(t.num_vertices(), 8844);
   EXPECT_EQ(t.attribution, o.attribution);
+  // Welded, the scan is a closed 2-manifold (a bust with closed eyes); its own UVs overlap in a few places.
+  TemplateCheckOptions c;
+  c.require_landmarks = false;
+  const TemplateReport rep = check_template(t, c);
+  EXPECT_EQ(rep.topology.non_manifold_edges, 0);
+  EXPECT_EQ(rep.topology.non_manifold_vertices, 0);
+  EXPECT_TRUE(rep.topology.boundary_loops.empty());
+  EXPECT_EQ(rep.topology.euler_characteristic, 2);
+  std::cout << rep.summary() << "\n";
 }
 
 TEST_F(LoadTemplate, Builtin) {
