@@ -118,41 +118,50 @@ TEST(ImportWeld, WeldsBitEqualPositionsAndKeepsCornerUvs) {
   EXPECT_EQ(w.uvs[w.face_uvs[1][1]], (std::array<float, 2>{1, 1}));
 }
 
+// The error cases run on a small scan made here (a 10-unit quad with UVs and 16² maps), so they need no shared data
+// and stay fast; only the units cases use the real Lee Perry-Smith mesh.
 class ImportCliErrors : public ImportCli {
  protected:
   void SetUp() override {
     ImportCli::SetUp();
-    auto s = test::shared_dir();
-    if (!s) GTEST_SKIP() << "shared data not found";
-    lps_ = *s / "data/lee-perry-smith";
+    in_ = dir_ / "in";
+    fs::create_directories(in_);
+    { std::ofstream(in_ / "quad.obj") << "v 0 0 0\nv 10 0 0\nv 10 10 0\nv 0 10 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                                         "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"; }
+    io::write_image(in_ / "C.png", Tensor::full({3, 16, 16}, 0.5f), {.tensor = io::ColorEncoding::srgb, .file = io::ColorEncoding::srgb});
+    io::write_image(in_ / "S.png", Tensor::full({1, 16, 16}, 0.25f));
+    io::write_image(in_ / "N.png", Tensor::full({3, 16, 16}, 0.5f));
   }
-  // Runs import with the real mesh and colour map unless `args` replaces them, and expects exit 1 naming `parts`.
-  void expect_fails(const std::string& args, const std::vector<std::string>& parts, const std::set<std::string>& made = {}) {
+  // Runs import with `args` and expects exit 1 naming `parts`, no DIR and nothing else new in dir_.
+  void expect_fails(const std::string& args, const std::vector<std::string>& parts, std::set<std::string> made = {}) {
     const auto r = run_headforge("import " + args + " --out " + quote((dir_ / "out").string()), dir_);
     EXPECT_EQ(r.code, 1) << r.err;
     for (const std::string& p : parts) EXPECT_HAS(r.err, p);
     EXPECT_FALSE(fs::exists(dir_ / "out"));
+    made.insert("in");
     expect_nothing_written(made);
   }
-  std::string mesh() const { return " --mesh " + quote((lps_ / "LeePerrySmith.obj").string()); }
-  std::string required_maps() const {
-    return " --C " + quote((lps_ / "Map-COL.jpg").string()) + " --S " + quote((lps_ / "Map-SPEC.jpg").string()) +
-           " --N " + quote((lps_ / "Infinite-Level_02_Tangent_SmoothUV.jpg").string());
-  }
+  std::string mesh() const { return " --mesh " + quote((in_ / "quad.obj").string()); }
+  std::string required_maps() const { return " --C " + quote((in_ / "C.png").string()) + data_maps(); }
   std::string data_maps() const {
-    return " --S " + quote((lps_ / "Map-SPEC.jpg").string()) + " --N " +
-           quote((lps_ / "Infinite-Level_02_Tangent_SmoothUV.jpg").string());
+    return " --S " + quote((in_ / "S.png").string()) + " --N " + quote((in_ / "N.png").string());
   }
-  fs::path lps_;
+  fs::path in_;
 };
+
+TEST_F(ImportCliErrors, TheSmallScanImports) {  // the inputs the error cases spoil are themselves fine
+  const auto r = run_headforge("import" + mesh() + required_maps() + " --out " + quote((dir_ / "ok").string()), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_scan_set(dir_ / "ok").tmpl.num_vertices(), 4);
+}
 
 TEST_F(ImportCliErrors, MissingFiles) {
   expect_fails(" --mesh no/such.obj" + required_maps() + " --scale 3.5", {"no/such.obj", "no such file", "OBJ or PLY"});
   expect_fails(mesh() + " --C no/such.png" + data_maps() + " --scale 3.5", {"--C 'no/such.png'", "no such file", "reflectance"});
   expect_fails(mesh() + " --scale 3.5", {"--C: expected the reflectance map", "--S: expected the specular map",
                                          "--N: expected the tangent-space normal map"});
-  expect_fails(mesh() + " --C " + quote((lps_ / "Map-COL.jpg").string()) + " --S " +
-                   quote((lps_ / "Map-SPEC.jpg").string()) + " --N gone.png --scale 3.5",
+  expect_fails(mesh() + " --C " + quote((in_ / "C.png").string()) + " --S " + quote((in_ / "S.png").string()) +
+                   " --N gone.png --scale 3.5",
                {"--N 'gone.png'", "normal map"});
 }
 
@@ -173,18 +182,22 @@ TEST_F(ImportCliErrors, MeshWithoutUvs) {
 }
 
 TEST_F(ImportCliErrors, BadOrMissingScale) {
-  expect_fails(mesh() + required_maps(), {"LeePerrySmith.obj", "8.5", "not in cm", "give --scale"});
   expect_fails(mesh() + required_maps() + " --scale -2", {"--scale '-2'", "positive number"});
   expect_fails(mesh() + required_maps() + " --scale 0", {"--scale '0'", "positive number"});
   expect_fails(mesh() + required_maps() + " --scale abc", {"--scale 'abc'", "positive number"});
-  expect_fails(mesh() + required_maps() + " --scale 100", {"--scale 100", "855", "10 to 100 cm"});
+  expect_fails(mesh() + required_maps() + " --scale 0.5", {"--scale 0.5", "5 cm", "10 to 100 cm"});
+  // The real bust spans 8.55 units: not a head in cm, so --scale is required, and 100 is far too much.
+  HF_REQUIRE_SHARED(shared);
+  const std::string lps = " --mesh " + quote((shared / "data/lee-perry-smith/LeePerrySmith.obj").string());
+  expect_fails(lps + required_maps(), {"LeePerrySmith.obj", "8.55", "not in cm", "give --scale"});
+  expect_fails(lps + required_maps() + " --scale 100", {"--scale 100", "855", "10 to 100 cm"});
 }
 
 TEST_F(ImportCliErrors, EveryProblemIsListedAndAnExistingFolderIsKept) {
   expect_fails(mesh() + " --C no/such.png" + data_maps() + " --scale abc --id 'a b'",
                {"3 problems", "no/such.png", "'abc'", "--id 'a b'"});
   fs::create_directories(dir_ / "out");
-  const auto r = run_headforge("import" + mesh() + required_maps() + " --scale 3.5 --out " + quote((dir_ / "out").string()), dir_);
+  const auto r = run_headforge("import" + mesh() + required_maps() + " --out " + quote((dir_ / "out").string()), dir_);
   EXPECT_EQ(r.code, 1);
   EXPECT_HAS(r.err, "already exists");
   EXPECT_TRUE(fs::is_directory(dir_ / "out"));
