@@ -20,6 +20,7 @@
 #include "datasets/synth/synth.h"
 #include "datasets/synth/uv_fields.h"
 #include "datasets/template/builtin_head.h"
+#include "datasets/template/load_template.h"
 #include "framework/core/threads.h"
 #include "framework/io/image/image.h"
 #include "framework/io/mesh/mesh.h"
@@ -65,6 +66,14 @@ double mean_over(const std::vector<float>& v, const std::vector<float>& w) {
   double s = 0, n = 0;
   for (size_t i = 0; i < v.size(); ++i) s += v[i] * w[i], n += w[i];
   return n > 0 ? s / n : 0;
+}
+
+// load_template's "builtin" is the built-in head at the asked mask resolution.
+TEST(SynthTemplate, LoadTemplateBuiltin) {
+  const HeadTemplate t = load_template("builtin", 128);
+  EXPECT_EQ(t.name, head().name);
+  EXPECT_EQ(template_hash(t), template_hash(head()));
+  EXPECT_EQ(t.masks.size(1), 128);
 }
 
 // ---- noise ----
