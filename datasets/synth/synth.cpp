@@ -45,10 +45,10 @@ Tensor scaled_copy(const Tensor& t, double s) {
   return out;
 }
 
-// Which subjects are test subjects: a seeded choice of round(fraction * S) of them, at least one.
+// Which subjects are test subjects: a seeded choice of round(fraction * S) of them, at least one and at most S - 1.
 std::vector<bool> test_split(int64_t subjects, double fraction, uint64_t seed) {
   std::vector<bool> test(static_cast<size_t>(subjects), false);
-  if (fraction <= 0) return test;
+  if (fraction <= 0 || subjects < 2) return test;  // one subject stays in training
   const int64_t k = std::clamp<int64_t>(std::llround(fraction * static_cast<double>(subjects)), 1, subjects - 1);
   std::vector<int64_t> order(static_cast<size_t>(subjects));
   for (int64_t i = 0; i < subjects; ++i) order[static_cast<size_t>(i)] = i;
