@@ -1,7 +1,12 @@
 // PCA through the Gram matrix (spec §1.2); see pca.h.
 #include "datasets/prepare/pca.h"
 
+// GCC 12 flags Eigen's AVX-512 GEMM packing as maybe-uninitialized (a known false positive); silenced for Eigen only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Dense>
+#pragma GCC diagnostic pop
+
 #include <algorithm>
 #include <cmath>
 

@@ -402,7 +402,6 @@ void prepare_dataset(const fs::path& scans, const fs::path& out, const PrepareOp
       f.write("/alphas", Tensor::from_vector<double>(set.alphas, {static_cast<int64_t>(set.alphas.size())}));
     for (int64_t R : opt.resolutions) write_resolution(f, ctx, R);
   });
-  ctx.log("wrote " + out.string());
 }
 
 }  // namespace hf::data

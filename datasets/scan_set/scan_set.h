@@ -80,8 +80,9 @@ struct ScanSet {
 };
 
 // Reads manifest.yaml and the template's files (mesh, parts, masks, basis); subjects' meshes and maps are not read.
-// Problems of the manifest itself (missing keys, unknown class names, duplicate ids, bad splits, missing template
-// files) are all collected: with `problems` given they are appended there and reading goes on where it can;
+// Problems of the manifest itself (missing keys, unknown class names, undeclared or missing labels, duplicate ids,
+// bad splits, unknown map names, C_alpha not matching `alphas`, missing template files, a part-label count other
+// than the vertex count, unknown part names, masks not square or not of one size) are all collected: with `problems` given they are appended there and reading goes on where it can;
 // without it the first one throws hf::Error naming the manifest and the key.
 ScanSet read_scan_set(const std::filesystem::path& dir, std::vector<std::string>* problems = nullptr);
 
