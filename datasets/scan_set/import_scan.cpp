@@ -1,5 +1,5 @@
 // `headforge import` (issue 5): one real scan -> a one-subject scan set (format in scan_set.h). Limits in
-// docs/datasets-ict-import.md: no registration, no part labels or landmarks of the scan's own.
+// docs/datasets.md: no registration, no part labels or landmarks of the scan's own.
 #include "datasets/scan_set/import_scan.h"
 
 #include <unistd.h>

@@ -1,6 +1,6 @@
 // One real scan's loose files -> a one-subject scan set whose template is the scan's own mesh (`headforge import`,
 // issue 5). No registration to another template is done: the scan's topology becomes the template. The procedure
-// and its limits are in docs/datasets-ict-import.md.
+// and its limits are in docs/datasets.md.
 #pragma once
 #include <cstdint>
 #include <filesystem>

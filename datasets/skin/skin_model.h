@@ -75,7 +75,7 @@ class SkinModel {
 };
 
 // Grid sizes of the lookup table. Melanin and blood are sampled on a square-root scale (the colour changes
-// fastest near zero); the defaults keep the worst sRGB error under 1/255 (docs/datasets-skin.md).
+// fastest near zero); the defaults keep the worst sRGB error under 1/255 (docs/datasets.md).
 struct SkinLutOptions {
   int melanin_samples = 64;
   int eumelanin_samples = 9;

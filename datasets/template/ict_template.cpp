@@ -1,4 +1,4 @@
-// ICT-FaceKit -> HeadTemplate (issue 5; ICT-FaceKit, Li et al. CVPR 2020, MIT). Rules in docs/datasets-ict-import.md.
+// ICT-FaceKit -> HeadTemplate (issue 5; ICT-FaceKit, Li et al. CVPR 2020, MIT). Rules in docs/datasets.md.
 #include "datasets/template/ict_template.h"
 
 #include <unistd.h>

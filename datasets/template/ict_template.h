@@ -1,7 +1,7 @@
 // The ICT-FaceKit head as a HeadTemplate (issue 5, "Template from a folder"; spec §2.2 parts). Source: ICT Face Model
 // Light, Li et al., "Learning Formation of Physically-Based Face Attributes", CVPR 2020; github.com/ICT-VGL/ICT-FaceKit
 // (MIT, (c) 2020 USC Institute for Creative Technologies). The kept surface, the UV packing and the part rules are
-// documented in docs/datasets-ict-import.md.
+// documented in docs/datasets.md.
 #pragma once
 #include <cstdint>
 #include <filesystem>

@@ -97,7 +97,7 @@ TEST(BuiltinHead, OneCleanUvAtlas) {
     }
   EXPECT_GT(static_cast<double>(face_texels) / raster.covered_texels(), 0.33);
   // Stretch stays bounded (the face chart has 4x the others' texel density per area by design; measured 11.4 and
-  // 2.6 with the default options, see docs/datasets-template.md).
+  // 2.6 with the default options, see docs/datasets.md).
   EXPECT_LT(r.area_ratio_max / r.area_ratio_min, 15.0);
   EXPECT_LT(r.anisotropy_p95, 3.0);
 }

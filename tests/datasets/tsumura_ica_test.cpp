@@ -105,7 +105,7 @@ TEST(TsumuraIca, RecoversBeerLambertPigmentsUnderShading) {
 // C_m, C_h -> the two-layer Kubelka-Munk model -> linear RGB, then shading. The pigments mix nonlinearly here
 // (melanin screens the blood), so the linear density model holds only approximately; in lightly pigmented skin
 // (OMLC: C_m 1.3-6.3 %), the regime Tsumura worked in, ICA still recovers the fractions (correlation > 0.95).
-// Over darker, wider ranges it degrades; the second case prints that figure (docs/datasets-skin.md).
+// Over darker, wider ranges it degrades; the second case prints that figure (docs/datasets.md).
 struct KmCorrelation {
   double melanin, blood;
 };
