@@ -8,6 +8,7 @@
 #include "experiments/cli/verbs.h"
 #include "experiments/stages/stages.h"
 #include "framework/core/error.h"
+#include "datasets/dataset/describe_dataset.h"
 #include "framework/io/checkpoint/checkpoint.h"
 #include "framework/io/checkpoint/describe.h"
 #include "framework/io/config/training.h"
@@ -24,12 +25,13 @@ struct InfoOptions {
   bool json = false;
 };
 
-enum class PathKind { Config, Checkpoint, Run, Unknown };
+enum class PathKind { Config, Checkpoint, Dataset, Run, Unknown };
 
 PathKind classify(const fs::path& p) {
   const std::string ext = p.extension().string();
   if (fs::is_regular_file(p) && (ext == ".yaml" || ext == ".yml")) return PathKind::Config;
-  // A .h5 file is a checkpoint unless its root says otherwise (a dataset, when those land).
+  // A .h5 file is a checkpoint unless its root says it is a prepared dataset.
+  if (fs::is_regular_file(p) && data::is_dataset_file(p)) return PathKind::Dataset;
   if (fs::is_regular_file(p) && (ext == ".h5" || io::is_checkpoint_file(p))) return PathKind::Checkpoint;
   if (train::is_run_dir(p)) return PathKind::Run;
   return PathKind::Unknown;
@@ -84,6 +86,16 @@ void info_checkpoint(const fs::path& p, bool json) {
   }
 }
 
+// A prepared dataset: provenance, subjects, split, labels, maps and template (the maps are not read).
+void info_dataset(const fs::path& p, bool json) {
+  const nlohmann::ordered_json d = data::describe_dataset(p);
+  if (json) {
+    std::cout << d.dump(2) << "\n";
+  } else {
+    std::cout << data::format_dataset_description(d);
+  }
+}
+
 // A run directory: a summary of its stats.jsonl and its checkpoints.
 void info_run(const fs::path& p, bool json) {
   const nlohmann::json d = train::describe_run(p);
@@ -101,17 +113,18 @@ void describe(const InfoOptions& o) {
   switch (classify(p)) {
     case PathKind::Config: return info_config(p, o.json);
     case PathKind::Checkpoint: return info_checkpoint(p, o.json);
+    case PathKind::Dataset: return info_dataset(p, o.json);
     case PathKind::Run: return info_run(p, o.json);
     case PathKind::Unknown: break;
   }
-  HF_FAIL("info: cannot tell what '", o.path, "' is (expected a config file .yaml, a checkpoint .h5 or a run directory)");
+  HF_FAIL("info: cannot tell what '", o.path, "' is (expected a config file .yaml, a checkpoint or dataset .h5 or a run directory)");
 }
 
 }  // namespace
 
 void register_info(CLI::App& app) {
   auto o = std::make_shared<InfoOptions>();
-  CLI::App* sub = app.add_subcommand("info", "Describe a config, a checkpoint or a run directory (and, as they land, a dataset)");
+  CLI::App* sub = app.add_subcommand("info", "Describe a config, a checkpoint, a prepared dataset or a run directory");
   sub->add_option("path", o->path, "The file or directory to describe")->required();
   sub->add_flag("--json", o->json, "Print JSON on stdout instead of text");
   sub->callback([o] { describe(*o); });
