@@ -1,88 +1,159 @@
-// headforge demo: trains a 2-32-32-1 tanh MLP with Adam on a fixed regression, a quick end-to-end check
-// of tensors, autograd, nn and optim.
-#include <cmath>
+// headforge demo: the pipeline so far, end to end on the embedded default (a synthetic scan set the project makes
+// itself, design.md §1 "Newcomer"): synth a small biophysical scan set on the built-in template -> prepare it into
+// an HDF5 dataset -> train the part-based geometry VAE F briefly (configs/small/geometry.yaml, fewer epochs) ->
+// generate a class-conditional head -> render a preview. Everything lands in --out (default demo-out/).
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
+#include "datasets/prepare/prepare.h"
+#include "datasets/synth/synth.h"
+#include "datasets/template/load_template.h"
+#include "experiments/cli/train_run.h"
 #include "experiments/cli/verbs.h"
-#include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
 #include "framework/core/rng.h"
-#include "framework/nn/mlp.h"
-#include "framework/ops/activation.h"
-#include "framework/ops/arith.h"
-#include "framework/ops/reduce.h"
-#include "framework/optim/adam.h"
+#include "framework/io/config/training.h"
+#include "framework/io/image/image.h"
+#include "framework/io/mesh/mesh.h"
+#include "framework/ops/shape.h"
+#include "models/mesh_vae/geometry_generator.h"
+#include "render/rasterizer.h"
 
 namespace hf::cli {
 
 namespace {
 
+namespace fs = std::filesystem;
+
 struct DemoOptions {
-  int64_t steps = 300;
+  std::string out = "demo-out";
+  int64_t subjects = 32;
+  int64_t res = 32;
+  int64_t epochs = 3;
   uint64_t seed = 1;
   bool quiet = false;
 };
 
-constexpr int64_t kPoints = 256;
-constexpr double kLr = 1e-2;
-
-// y = sin(3 x0) cos(2 x1) on points uniform in [-1, 1]^2, from a fixed stream (the seed only changes the init).
-void make_data(Tensor& x, Tensor& y) {
-  Generator gen(20240601, 7);
-  x = Tensor::empty({kPoints, 2});
-  y = Tensor::empty({kPoints, 1});
-  float* xp = x.data<float>();
-  float* yp = y.data<float>();
-  for (int64_t i = 0; i < kPoints; ++i) {
-    const double a = 2.0 * gen.uniform() - 1.0, b = 2.0 * gen.uniform() - 1.0;
-    xp[2 * i] = static_cast<float>(a);
-    xp[2 * i + 1] = static_cast<float>(b);
-    yp[i] = static_cast<float>(std::sin(3.0 * a) * std::cos(2.0 * b));
+// configs/ lives in the source tree: beside the binary's folder (build/..), else under the working directory.
+fs::path small_config(const std::string& name) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  for (const fs::path& root : {exe.parent_path().parent_path(), fs::current_path()}) {
+    const fs::path p = root / "configs" / "small" / name;
+    if (fs::is_regular_file(p, ec)) return p;
   }
+  HF_FAIL("demo: cannot find configs/small/", name, " (run the demo from the source tree, or keep build/ inside it)");
 }
 
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 void run_demo(const DemoOptions& o) {
-  HF_CHECK(o.steps >= 1, "demo: --steps must be at least 1, got ", o.steps);
-  Tensor x, y;
-  make_data(x, y);
-  Generator init_gen(o.seed, 1);
-  auto mlp = std::make_shared<MLP>(std::vector<int64_t>{2, 32, 32, 1}, &hf::tanh, init_gen);
-  Adam adam(mlp->parameters(), AdamOptions{.lr = kLr});
-  auto loss_of = [&] {
-    Tensor d = mlp->forward(x) - y;
-    return mean(d * d);
+  HF_CHECK(o.subjects >= 8, "demo: --subjects must be at least 8 (a train and a test split), got ", o.subjects);
+  HF_CHECK(o.epochs >= 1, "demo: --epochs must be at least 1, got ", o.epochs);
+  const fs::path out = o.out;
+  std::error_code ec;
+  HF_CHECK(!fs::exists(out, ec) || fs::is_empty(out, ec), "demo: --out '", o.out,
+           "' exists and is not empty (choose another folder or remove it)");
+  Stopwatch clock;
+  auto say = [&](const std::string& line) {
+    if (!o.quiet) std::fprintf(stderr, "demo: %s\n", line.c_str());
   };
-  double initial = 0.0, last = 0.0;
-  for (int64_t step = 0; step < o.steps; ++step) {
-    adam.zero_grad();
-    Tensor loss = loss_of();
-    if (step == 0) initial = loss.item();
-    loss.backward();
-    adam.step();
-    const int64_t done = step + 1;
-    if (!o.quiet && (done % 50 == 0 || done == o.steps)) {
-      NoGradGuard no_grad;
-      std::fprintf(stderr, "demo: step %lld/%lld loss %.6f\n", static_cast<long long>(done),
-                   static_cast<long long>(o.steps), loss_of().item());
-    }
+
+  // 1. The embedded default: a SYNTHETIC scan set on the built-in template (issue 5).
+  data::SynthOptions so;
+  so.subjects = o.subjects;
+  so.res = o.res;
+  so.seed = o.seed;
+  const data::HeadTemplate tmpl = data::load_template("builtin");
+  const data::ScanSet set = data::synthesize(so, tmpl, out / "scans");
+  const double t_synth = clock.lap();
+  say("synthesised " + std::to_string(set.subjects.size()) + " subjects at " + std::to_string(o.res) + "^2 in " +
+      std::to_string(t_synth) + " s -> " + (out / "scans").string());
+
+  // 2. Prepare: aligned vertices, C/A/H/M/S/N/displacement maps, masks, split, PCA, into one HDF5 file.
+  data::PrepareOptions po;
+  po.resolutions = {o.res};
+  data::prepare_dataset(out / "scans", out / "dataset.h5", po);
+  const double t_prepare = clock.lap();
+  say("prepared " + (out / "dataset.h5").string() + " in " + std::to_string(t_prepare) + " s");
+
+  // 3. Train the geometry generator F briefly (the small config's model, fewer epochs).
+  const Config cfg = load_training_config(small_config("geometry.yaml"),
+                                          {"data=" + fs::absolute(out / "dataset.h5").string(),
+                                           "train.epochs=" + std::to_string(o.epochs),
+                                           "run.seed=" + std::to_string(o.seed)});
+  TrainCliOptions to;
+  to.out = (out / "geometry").string();
+  to.quiet = o.quiet;
+  to.log_level = o.quiet ? "off" : "warn";
+  HF_CHECK(run_training(cfg, to) == 0, "demo: training the geometry generator failed (see ", to.out, "/log.txt)");
+  const double t_train = clock.lap();
+  const fs::path ckpt = out / "geometry" / "checkpoints" / "latest.h5";
+  say("trained the geometry VAE for " + std::to_string(o.epochs) + " epochs in " + std::to_string(t_train) + " s -> " +
+      ckpt.string());
+
+  // 4. Generate one class-conditional head (z_g from the training statistics of adult females) and render it.
+  const mesh_vae::LoadedGeometry g = mesh_vae::load_geometry(ckpt);
+  const mesh_vae::LatentGaussian dist = g.stats->resolve({{"age", "adult"}, {"gender", "female"}});
+  Generator gen(o.seed, 0);
+  const std::vector<float> z = mesh_vae::sample_latent(dist, 1.0, gen);
+  const Tensor v = mesh_vae::decode_vertices(g, Tensor::from_vector<float>(z, {1, g.latent_dim()}));
+  const io::TriMesh head = mesh_vae::template_mesh_with(g.head_template(), reshape(v, {v.size(1), 3}));
+  fs::create_directories(out / "head");
+  io::write_obj(out / "head" / "mesh.obj", head);
+  render::RenderSettings rs;
+  rs.width = rs.height = 256;
+  rs.supersample = 2;
+  render::Light light;
+  light.direction = {-0.4f, 0.5f, 1.f};
+  std::vector<Tensor> views;
+  for (const float yaw : {0.f, -40.f}) {
+    views.push_back(render::render_mesh(head, render::orbit_camera({0.f, -1.5f, 0.f}, 95.f, yaw, 5.f, 20.f), light,
+                                        nullptr, rs));
   }
-  {
-    NoGradGuard no_grad;
-    last = loss_of().item();
-  }
-  HF_CHECK(std::isfinite(last), "demo: training diverged (final loss ", last, ")");
-  std::printf("demo: mlp 2-32-32-1, adam lr %g, %lld steps: loss %.4f -> %.4f\n", kLr, static_cast<long long>(o.steps),
-              initial, last);
+  io::ImageWriteOptions w;
+  w.tensor = io::ColorEncoding::srgb;
+  w.file = io::ColorEncoding::srgb;
+  io::write_image(out / "head" / "preview.png", render::hstack_images(views), w);
+  const double t_generate = clock.lap();
+
+  std::printf("demo (SYNTHETIC data): synth %.1f s, prepare %.1f s, train %.1f s, generate %.1f s\n", t_synth,
+              t_prepare, t_train, t_generate);
+  std::printf("  scan set:  %s (%zu subjects, %lld^2 maps)\n", (out / "scans").string().c_str(), set.subjects.size(),
+              static_cast<long long>(o.res));
+  std::printf("  dataset:   %s\n", (out / "dataset.h5").string().c_str());
+  std::printf("  geometry:  %s\n", ckpt.string().c_str());
+  std::printf("  head:      %s and %s (age=adult, gender=female)\n", (out / "head" / "mesh.obj").string().c_str(),
+              (out / "head" / "preview.png").string().c_str());
 }
 
 }  // namespace
 
 void register_demo(CLI::App& app) {
   auto opts = std::make_shared<DemoOptions>();
-  CLI::App* sub = app.add_subcommand("demo", "Train a small MLP with Adam on a synthetic regression and report the loss");
-  sub->add_option("--steps", opts->steps, "Number of Adam steps")->capture_default_str();
-  sub->add_option("--seed", opts->seed, "Seed of the weight initialisation")->capture_default_str();
+  CLI::App* sub = app.add_subcommand(
+      "demo", "Run the pipeline so far on the embedded default: synth -> prepare -> train geometry -> generate a head");
+  sub->add_option("--out", opts->out, "Folder for everything the demo makes (must not exist or be empty)")
+      ->capture_default_str();
+  sub->add_option("--subjects", opts->subjects, "Synthetic subjects")->capture_default_str();
+  sub->add_option("--res", opts->res, "Map resolution")->capture_default_str();
+  sub->add_option("--epochs", opts->epochs, "Geometry training epochs")->capture_default_str();
+  sub->add_option("--seed", opts->seed, "Seed of every step")->capture_default_str();
   sub->add_flag("--quiet", opts->quiet, "No progress lines on stderr");
   sub->callback([opts] { run_demo(*opts); });
 }
