@@ -97,7 +97,7 @@ TEST(BuiltinHead, OneCleanUvAtlas) {
     }
   EXPECT_GT(static_cast<double>(face_texels) / raster.covered_texels(), 0.33);
   // Stretch stays bounded (the face chart has 4x the others' texel density per area by design; measured 11.4 and
-  // 2.6 with the default options, see docs/datasets-template.md).
+  // 2.6 with the default options, see docs/datasets.md).
   EXPECT_LT(r.area_ratio_max / r.area_ratio_min, 15.0);
   EXPECT_LT(r.anisotropy_p95, 3.0);
 }
@@ -311,6 +311,7 @@ TEST(BuiltinHead, Figures) {
   const int64_t size = dir ? 320 : 64;
   render::RenderSettings s;
   s.width = s.height = size;
+  s.supersample = dir ? 3 : 1;
   std::vector<Tensor> views;
   for (const float yaw : {0.f, -40.f, -90.f}) {
     const render::Camera cam = render::orbit_camera({0.f, -1.5f, 0.f}, 95.f, yaw, 5.f, 20.f);
