@@ -27,8 +27,10 @@ packages=(
   libbenchmark-dev     # bench/ (headforge-bench)
   libcli11-dev         # the headforge CLI
   libopenimageio-dev   # framework/io/image: PNG, EXR, JPEG, TIFF reading/writing and filtered resizing
+  openimageio-tools    # OpenImageIOTargets.cmake references /usr/bin/iconvert and friends
   libopenmesh-dev      # framework/io/mesh: OBJ/PLY reading with per-halfedge UVs
   libdnnl-dev          # oneDNN: the fast convolution kernels (ops/conv_onednn.cpp)
+  ocl-icd-opencl-dev   # dnnl-config.cmake looks for OpenCL; libdnnl-dev only recommends it
   libyaml-cpp-dev      # framework/io/config: YAML configs
   nlohmann-json3-dev   # the CLI's --json output, stats.jsonl
   libhdf5-dev          # checkpoints (HDF5 C API)
