@@ -35,6 +35,7 @@ packages=(
   nlohmann-json3-dev   # the CLI's --json output, stats.jsonl
   libhdf5-dev          # checkpoints (HDF5 C API)
   libssl-dev           # SHA-256 of checkpoint parameters (libcrypto)
+  fonts-dejavu-core    # the font figures' labels are drawn with (OIIO render_text)
 )
 
 missing=()

@@ -14,6 +14,7 @@
 #include "datasets/template/load_template.h"
 #include "experiments/cli/train_run.h"
 #include "experiments/cli/verbs.h"
+#include "experiments/stages/stages.h"
 #include "framework/core/error.h"
 #include "framework/core/rng.h"
 #include "framework/io/config/training.h"
@@ -93,6 +94,7 @@ void run_demo(const DemoOptions& o) {
   say("prepared " + (out / "dataset.h5").string() + " in " + std::to_string(t_prepare) + " s");
 
   // 3. Train the geometry generator F briefly (the small config's model, fewer epochs).
+  stages::register_all();
   const Config cfg = load_training_config(small_config("geometry.yaml"),
                                           {"data=" + fs::absolute(out / "dataset.h5").string(),
                                            "train.epochs=" + std::to_string(o.epochs),
