@@ -32,9 +32,9 @@ namespace fs = std::filesystem;
 
 struct DemoOptions {
   std::string out = "demo-out";
-  int64_t subjects = 32;
+  int64_t subjects = 48;
   int64_t res = 32;
-  int64_t epochs = 3;
+  int64_t epochs = 12;
   uint64_t seed = 1;
   bool quiet = false;
 };
@@ -102,6 +102,7 @@ void run_demo(const DemoOptions& o) {
   TrainCliOptions to;
   to.out = (out / "geometry").string();
   to.quiet = o.quiet;
+  to.print_run_dir = false;  // the demo prints its own summary
   to.log_level = o.quiet ? "off" : "warn";
   HF_CHECK(run_training(cfg, to) == 0, "demo: training the geometry generator failed (see ", to.out, "/log.txt)");
   const double t_train = clock.lap();

@@ -42,13 +42,13 @@ int run_training(const Config& cfg, const TrainCliOptions& opts) {
   if (stage == "regression") {
     stages::RegressionTrainer trainer(cfg, std::move(t));
     trainer.run();
-    std::cout << trainer.run_dir().root().string() << "\n";
+    if (opts.print_run_dir) std::cout << trainer.run_dir().root().string() << "\n";
     return 0;
   }
   if (stage == "geometry") {
     auto trainer = stages::GeometryTrainer::create(cfg, std::move(t));
     trainer->run();
-    std::cout << trainer->run_dir().root().string() << "\n";
+    if (opts.print_run_dir) std::cout << trainer->run_dir().root().string() << "\n";
     return 0;
   }
   HF_FAIL("train: stage '", stage, "' has no training code yet (its issue has not landed)");

@@ -18,6 +18,7 @@ struct TrainCliOptions {
   std::string init;                    // --init CKPT: a new run starting from another run's weights
   bool quiet = false;                  // no status line or progress logs on stderr
   std::string log_level = "info";      // trace|debug|info|warn|error|off
+  bool print_run_dir = true;           // the run directory on stdout at the end (the train verb's output)
 };
 
 // Trains the stage cfg names (cfg.type_of("")); returns the process's exit code (0 ok, 1 failure).

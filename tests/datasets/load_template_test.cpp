@@ -9,6 +9,7 @@
 #include "datasets/scan_set/scan_set.h"
 #include "datasets/template/ict_template.h"
 #include "datasets/template/template_checks.h"
+#include "tests/support/lee_perry_smith.h"
 #include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
 
@@ -50,15 +51,8 @@ TEST_F(LoadTemplate, IctFolderAndItsScanSetRoundTrip) {
 
 TEST_F(LoadTemplate, ImportedScanSet) {
   HF_REQUIRE_SHARED(shared);
-  const fs::path lps = shared / "data/lee-perry-smith";
-  ImportOptions o;
-  o.mesh = lps / "LeePerrySmith.obj";
-  o.C = lps / "Map-COL.jpg";
-  o.S = lps / "Map-SPEC.jpg";
-  o.N = lps / "Infinite-Level_02_Tangent_SmoothUV.jpg";
-  o.scale = "3.5";
-  o.attribution = "Infinite, 3D Head Scan by Lee Perry-Smith, CC BY 3.0";
-  o.out = dir_ / "lps";
+  const ImportOptions o =
+      test::lee_perry_smith_import(shared, dir_ / "lps", "Infinite, 3D Head Scan by Lee Perry-Smith, CC BY 3.0");
   const ImportResult r = import_scan(o);
   EXPECT_EQ(r.file_vertices, 9279);
   EXPECT_EQ(r.welded_vertices, 8844);

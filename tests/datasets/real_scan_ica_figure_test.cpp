@@ -24,6 +24,7 @@
 #include "framework/io/hdf5/h5file.h"
 #include "framework/io/image/image.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/lee_perry_smith.h"
 #include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
 
@@ -165,14 +166,8 @@ class RealScanIca : public test::TempDirTest {};
 TEST_F(RealScanIca, MelaninAndHemoglobinFollowTheFace) {
   HF_REQUIRE_SHARED(shared);
   const fs::path lps = shared / "data/lee-perry-smith";
-  ImportOptions o;
-  o.mesh = lps / "LeePerrySmith.obj";
-  o.C = lps / "Map-COL.jpg";
-  o.S = lps / "Map-SPEC.jpg";
-  o.N = lps / "Infinite-Level_02_Tangent_SmoothUV.jpg";
-  o.scale = "3.5";  // 8.56 scene units across the shoulders -> 30 cm
-  o.attribution = licence_text(lps);
-  o.out = dir_ / "lps";
+  // 8.56 scene units across the shoulders -> 30 cm (--scale 3.5)
+  const ImportOptions o = test::lee_perry_smith_import(shared, dir_ / "lps", licence_text(lps));
   import_scan(o);
   PrepareOptions po;
   po.resolutions = {256};

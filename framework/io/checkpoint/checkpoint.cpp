@@ -20,6 +20,8 @@ namespace fs = std::filesystem;
 namespace {
 
 using detail::silence_hdf5;
+using detail::file_type_of;
+using detail::mem_type_of;
 using H5 = detail::H5Id;
 
 // Every HDF5 access of one file goes through here, so each failure names the file and the object.
@@ -147,25 +149,6 @@ struct File {
       fail(std::string("cannot read dataset '") + name + "'");
     buf.resize(std::strlen(buf.c_str()));
     return buf;
-  }
-
-  static hid_t file_type_of(DType t) {
-    switch (t) {
-      case DType::f32: return H5T_IEEE_F32LE;
-      case DType::f64: return H5T_IEEE_F64LE;
-      case DType::i64: return H5T_STD_I64LE;
-      case DType::u8: return H5T_STD_U8LE;
-    }
-    return H5T_IEEE_F32LE;
-  }
-  static hid_t mem_type_of(DType t) {
-    switch (t) {
-      case DType::f32: return H5T_NATIVE_FLOAT;
-      case DType::f64: return H5T_NATIVE_DOUBLE;
-      case DType::i64: return H5T_NATIVE_INT64;
-      case DType::u8: return H5T_NATIVE_UINT8;
-    }
-    return H5T_NATIVE_FLOAT;
   }
 
   void write_tensor(hid_t parent, const std::string& name, const Tensor& t, const std::string& where) const {

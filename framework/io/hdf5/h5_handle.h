@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "framework/core/dtype.h"
+
 namespace hf::io::detail {
 
 // HDF5 prints its own error stack on every failed call; ours names the file and object instead.
@@ -54,6 +56,26 @@ class H5Id {
   hid_t id_ = -1;
   Closer close_ = nullptr;
 };
+
+// A dtype's HDF5 types: little-endian in the file, native in memory.
+inline hid_t file_type_of(DType t) {
+  switch (t) {
+    case DType::f32: return H5T_IEEE_F32LE;
+    case DType::f64: return H5T_IEEE_F64LE;
+    case DType::i64: return H5T_STD_I64LE;
+    case DType::u8: return H5T_STD_U8LE;
+  }
+  return H5T_IEEE_F32LE;
+}
+inline hid_t mem_type_of(DType t) {
+  switch (t) {
+    case DType::f32: return H5T_NATIVE_FLOAT;
+    case DType::f64: return H5T_NATIVE_DOUBLE;
+    case DType::i64: return H5T_NATIVE_INT64;
+    case DType::u8: return H5T_NATIVE_UINT8;
+  }
+  return H5T_NATIVE_FLOAT;
+}
 
 // Writes `file` atomically: `write_tmp(tmp)` writes a complete file at a hidden temporary name in the same folder
 // (an HDF5 file it creates and closes), which is then fsync'd and renamed over `file`, and the folder fsync'd. When

@@ -19,24 +19,8 @@ namespace {
 using detail::silence_hdf5;
 using Id = detail::H5Id;
 
-hid_t file_type_of(DType t) {
-  switch (t) {
-    case DType::f32: return H5T_IEEE_F32LE;
-    case DType::f64: return H5T_IEEE_F64LE;
-    case DType::i64: return H5T_STD_I64LE;
-    case DType::u8: return H5T_STD_U8LE;
-  }
-  return H5T_IEEE_F32LE;
-}
-hid_t mem_type_of(DType t) {
-  switch (t) {
-    case DType::f32: return H5T_NATIVE_FLOAT;
-    case DType::f64: return H5T_NATIVE_DOUBLE;
-    case DType::i64: return H5T_NATIVE_INT64;
-    case DType::u8: return H5T_NATIVE_UINT8;
-  }
-  return H5T_NATIVE_FLOAT;
-}
+using detail::file_type_of;
+using detail::mem_type_of;
 
 // "/a/b/c" -> {"a", "b", "c"}
 std::vector<std::string> split_path(const std::string& p) {
