@@ -32,9 +32,9 @@ namespace fs = std::filesystem;
 
 struct DemoOptions {
   std::string out = "demo-out";
-  int64_t subjects = 48;
+  int64_t subjects = 64;
   int64_t res = 32;
-  int64_t epochs = 12;
+  int64_t epochs = 24;
   uint64_t seed = 1;
   bool quiet = false;
 };
