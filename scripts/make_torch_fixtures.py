@@ -287,6 +287,86 @@ def block_case(name, seed):
     write_fixture(name, data)
 
 
+# --- mesh convolution: the part encoder of Aliari et al. 2023 (src/models/neural_face.py; spec 2.1, 2.2) ----------
+
+def grid_faces(nx, ny):
+    """Two triangles per cell of an nx x ny vertex grid, vertex index y * nx + x."""
+    faces = []
+    for y in range(ny - 1):
+        for x in range(nx - 1):
+            a, b, c, d = y * nx + x, y * nx + x + 1, (y + 1) * nx + x, (y + 1) * nx + x + 1
+            faces += [(a, b, d), (a, d, c)]
+    return np.array(faces, dtype=np.int64)
+
+
+def cheb_laplacian(num_vertices, faces):
+    """PyTorch Geometric's ChebConv operator with normalization='sym', lambda_max=2: 2L/lambda_max - I with
+    L = I - D^-1/2 A D^-1/2, i.e. -D^-1/2 A D^-1/2, A the 0/1 adjacency of the faces' edges."""
+    a = torch.zeros(num_vertices, num_vertices, dtype=torch.float64)
+    for f in faces:
+        for k in range(3):
+            i, j = int(f[k]), int(f[(k + 1) % 3])
+            if i != j:
+                a[i, j] = a[j, i] = 1.0
+    d = a.sum(1)
+    s = torch.where(d > 0, d.rsqrt(), torch.zeros_like(d))
+    return -(s[:, None] * a * s[None, :])
+
+
+def cheb_conv(x, lap, weights, bias):
+    """PyG ChebConv: sum_k T_k(L~) x lins[k].weight^T + bias, T_0 = x, T_1 = L~x, T_k = 2L~T_{k-1} - T_{k-2}."""
+    t_prev, t = x, lap @ x
+    out = x @ weights[0].T
+    if len(weights) > 1:
+        out = out + t @ weights[1].T
+    for w in weights[2:]:
+        t_prev, t = t, 2 * (lap @ t) - t_prev
+        out = out + t @ w.T
+    return out + bias
+
+
+def part_encoder_case(name, seed):
+    """2 x [ChebConv (K = 3) -> ELU -> down-sample by selection], flatten (vertex-major), linear mu and log sigma^2,
+    on a 5 x 4 grid kept to 10 then 5 vertices. Stored: the meshes (faces per level, kept vertex indices), x, the
+    parameters under their state-dict names, mu and logvar, and the gradients of <mu, gmu> + <logvar, glogvar>."""
+    c = Case(seed)
+    faces0 = grid_faces(5, 4)                          # 20 vertices
+    kept0 = ints(0, 2, 4, 5, 7, 9, 10, 12, 15, 19)     # level 1: 10 of them, meshed as a 5 x 2 grid (any mesh
+    # serves: the case checks the operators and the block, not a decimation)
+    faces1 = grid_faces(5, 2)
+    kept1 = ints(0, 2, 4, 6, 8)                        # level 2: 5 vertices, a strip
+    faces2 = np.array([(0, 1, 2), (2, 3, 4)], dtype=np.int64)
+    K, channels, latent, B = 3, [3, 4, 5], 2, 2
+    laps = [cheb_laplacian(20, faces0), cheb_laplacian(10, faces1)]
+    kept = [kept0, kept1]
+    diff = {"x": c.randn(B, 20, 3)}
+    for l in range(2):
+        for k in range(K):
+            diff[f"convs.{l}.lins.{k}.weight"] = c.randn(channels[l + 1], channels[l], scale=0.5)
+        diff[f"convs.{l}.bias"] = c.randn(channels[l + 1], scale=0.5)
+    flat = 5 * channels[-1]
+    for head in ("mu", "logvar"):
+        diff[f"{head}.weight"] = c.randn(latent, flat, scale=0.3)
+        diff[f"{head}.bias"] = c.randn(latent, scale=0.3)
+
+    leaves = {k: v.double().requires_grad_(True) for k, v in diff.items()}
+    h = leaves["x"]
+    for l in range(2):
+        ws = [leaves[f"convs.{l}.lins.{k}.weight"] for k in range(K)]
+        h = F.elu(cheb_conv(h, laps[l], ws, leaves[f"convs.{l}.bias"]))[:, torch.from_numpy(kept[l])]
+    h = h.reshape(B, -1)
+    mu = F.linear(h, leaves["mu.weight"], leaves["mu.bias"])
+    logvar = F.linear(h, leaves["logvar.weight"], leaves["logvar.bias"])
+    gmu, glogvar = c.randn(B, latent), c.randn(B, latent)
+    grads = torch.autograd.grad((mu * gmu.double()).sum() + (logvar * glogvar.double()).sum(), list(leaves.values()))
+    data = dict(diff)
+    data.update(faces0=faces0, faces1=faces1, faces2=faces2, kept0=kept0, kept1=kept1, K=ints(K),
+                mu=mu.detach(), logvar=logvar.detach(), gmu=gmu, glogvar=glogvar)
+    for k, g in zip(leaves, grads):
+        data["grad:" + k] = g
+    write_fixture(name, data)
+
+
 def main():
     os.makedirs(OUT_DIR, exist_ok=True)
     for old in os.listdir(OUT_DIR):
@@ -366,6 +446,7 @@ def main():
     instance_norm_case("instance_norm_plain", 702, (2, 3, 4, 6), False, False)
 
     block_case("block_conv_in_lrelu_pool", 801)
+    part_encoder_case("part_encoder_block", 901)
 
     total = sum(os.path.getsize(os.path.join(OUT_DIR, p)) for p in os.listdir(OUT_DIR))
     print(f"wrote {len(os.listdir(OUT_DIR))} fixtures, {total} bytes, to {os.path.normpath(OUT_DIR)}",
