@@ -18,11 +18,10 @@
 #include "framework/core/error.h"
 #include "framework/core/rng.h"
 #include "framework/io/config/training.h"
-#include "framework/io/image/image.h"
 #include "framework/io/mesh/mesh.h"
 #include "framework/ops/shape.h"
 #include "models/mesh_vae/geometry_generator.h"
-#include "render/rasterizer.h"
+#include "render/head_preview.h"
 
 namespace hf::cli {
 
@@ -119,20 +118,7 @@ void run_demo(const DemoOptions& o) {
   const io::TriMesh head = mesh_vae::template_mesh_with(g.head_template(), reshape(v, {v.size(1), 3}));
   fs::create_directories(out / "head");
   io::write_obj(out / "head" / "mesh.obj", head);
-  render::RenderSettings rs;
-  rs.width = rs.height = 256;
-  rs.supersample = 2;
-  render::Light light;
-  light.direction = {-0.4f, 0.5f, 1.f};
-  std::vector<Tensor> views;
-  for (const float yaw : {0.f, -40.f}) {
-    views.push_back(render::render_mesh(head, render::orbit_camera({0.f, -1.5f, 0.f}, 95.f, yaw, 5.f, 20.f), light,
-                                        nullptr, rs));
-  }
-  io::ImageWriteOptions w;
-  w.tensor = io::ColorEncoding::srgb;
-  w.file = io::ColorEncoding::srgb;
-  io::write_image(out / "head" / "preview.png", render::hstack_images(views), w);
+  render::write_head_preview(out / "head" / "preview.png", head);
   const double t_generate = clock.lap();
 
   std::printf("demo (SYNTHETIC data): synth %.1f s, prepare %.1f s, train %.1f s, generate %.1f s\n", t_synth,

@@ -18,6 +18,7 @@
 #include "framework/ops/shape.h"
 #include "models/mesh_vae/geometry_generator.h"
 #include "models/mesh_vae/latent_file.h"
+#include "render/head_preview.h"
 
 namespace hf::cli {
 
@@ -32,6 +33,7 @@ struct GenerateOptions {
   int64_t count = 1;
   bool count_given = false;
   double truncation = 1.0;
+  bool preview = false;
 };
 
 mesh_vae::ClassRequest parse_classes(const std::vector<std::string>& flags) {
@@ -41,12 +43,14 @@ mesh_vae::ClassRequest parse_classes(const std::vector<std::string>& flags) {
 }
 
 void write_head(const mesh_vae::LoadedGeometry& g, const fs::path& dir, const std::vector<float>& z,
-                mesh_vae::LatentFile latent) {
+                mesh_vae::LatentFile latent, bool preview) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   HF_CHECK(fs::is_directory(dir), "--out '", dir.string(), "': cannot create the folder (", ec.message(), ")");
   const Tensor v = mesh_vae::decode_vertices(g, Tensor::from_vector<float>(z, {1, g.latent_dim()}));
-  io::write_obj(dir / "mesh.obj", mesh_vae::template_mesh_with(g.head_template(), reshape(v, {v.size(1), 3})));
+  const io::TriMesh head = mesh_vae::template_mesh_with(g.head_template(), reshape(v, {v.size(1), 3}));
+  io::write_obj(dir / "mesh.obj", head);
+  if (preview) render::write_head_preview(dir / "preview.png", head);
   latent.checkpoint = fs::absolute(g.checkpoint).lexically_normal().string();
   latent.params_sha256 = g.params_sha256;
   latent.template_hash = g.template_hash;
@@ -89,7 +93,7 @@ void generate_from(const GenerateOptions& o, const mesh_vae::LoadedGeometry& g, 
     out.truncation = o.truncation;
     out.mesh.clear();
   }
-  write_head(g, o.out, z, out);
+  write_head(g, o.out, z, out, o.preview);
   std::cerr << "headforge: wrote " << (fs::path(o.out) / "mesh.obj").string() << " and latent.yaml\n";
 }
 
@@ -120,7 +124,7 @@ void run_generate(const GenerateOptions& o) {
     char name[32];
     std::snprintf(name, sizeof name, "%04lld", static_cast<long long>(i));
     const fs::path dir = o.count_given ? fs::path(o.out) / name : fs::path(o.out);
-    write_head(g, dir, z, latent);
+    write_head(g, dir, z, latent, o.preview);
   }
   std::cerr << "headforge: wrote " << o.count << (o.count == 1 ? " head" : " heads") << " under " << o.out << "\n";
 }
@@ -140,6 +144,7 @@ void register_generate(CLI::App& app) {
   sub->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   auto* count = sub->add_option("--count", o->count, "Number of heads (one folder each)")->capture_default_str();
   sub->add_option("--truncation", o->truncation, "Scales the sampling standard deviation")->capture_default_str();
+  sub->add_flag("--preview", o->preview, "Also write preview.png: the untextured head, front and three-quarter views");
   sub->add_option("--from", o->from, "A latent.yaml to decode again (or edit with --resample-part)");
   sub->add_option("--resample-part", o->resample_part,
                   "With --from: draw this part's latent block anew and keep every other block");

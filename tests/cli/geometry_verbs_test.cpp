@@ -15,6 +15,7 @@
 #include "datasets/prepare/rigid_align.h"
 #include "framework/core/rng.h"
 #include "framework/io/hdf5/h5file.h"
+#include "framework/io/image/image.h"
 #include "framework/io/mesh/mesh.h"
 #include "models/mesh_vae/latent_file.h"
 #include "tests/support/cli_run.h"
@@ -157,6 +158,26 @@ TEST_F(GeometryVerbs, GenerateWritesATemplateMeshAndItsLatent) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(test::slurp(out("g1") / "mesh.obj"), test::slurp(out("g1b") / "mesh.obj"));
   EXPECT_EQ(mesh_vae::read_latent_file(out("g1b") / "latent.yaml").z(), l.z());
+}
+
+TEST_F(GeometryVerbs, PreviewRendersTheHeadBesideItsMesh) {
+  auto r = run_headforge("generate " + geometry() + " --out '" + out("p").string() + "' --seed 5 --preview", kRoot);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Tensor img = io::read_image(out("p") / "preview.png");
+  ASSERT_EQ(img.shape(), (Shape{3, 256, 512}));  // front and three-quarter views, 256^2 each
+  // The head covers part of each view: pixels other than the white background on both halves.
+  const std::vector<float> v = img.to_vector<float>();
+  int64_t covered[2] = {0, 0};
+  for (int64_t y = 0; y < 256; ++y)
+    for (int64_t x = 0; x < 512; ++x)
+      if (v[static_cast<size_t>(y * 512 + x)] < 0.98f) ++covered[x / 256];
+  EXPECT_GT(covered[0], 256 * 256 / 50);
+  EXPECT_GT(covered[1], 256 * 256 / 50);
+  // Same head as without --preview, and no preview unless asked.
+  r = run_headforge("generate " + geometry() + " --out '" + out("np").string() + "' --seed 5", kRoot);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(test::slurp(out("p") / "mesh.obj"), test::slurp(out("np") / "mesh.obj"));
+  EXPECT_FALSE(fs::exists(out("np") / "preview.png"));
 }
 
 TEST_F(GeometryVerbs, CountMakesNumberedFoldersAndKeepsSampleZero) {
