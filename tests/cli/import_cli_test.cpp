@@ -10,6 +10,7 @@
 #include "framework/io/image/image.h"
 #include "framework/io/mesh/mesh.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/lee_perry_smith.h"
 #include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
 
@@ -21,14 +22,6 @@ using test::run_headforge;
 
 #define EXPECT_HAS(haystack, needle) EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
-// The licence file's text without its CRLF line endings: what travels as the attribution.
-std::string licence_text(const fs::path& lps) {
-  std::string s = test::slurp(lps / "LeePerrySmith_License.txt"), out;
-  for (char c : s)
-    if (c != '\r') out += c;
-  while (!out.empty() && out.back() == '\n') out.pop_back();
-  return out;
-}
 
 // One shell word in single quotes.
 std::string quote(const std::string& s) {
@@ -49,7 +42,7 @@ class ImportCli : public test::TempDirTest {
 TEST_F(ImportCli, LeePerrySmithBecomesAOneSubjectScanSet) {
   HF_REQUIRE_SHARED(shared);
   const fs::path lps = shared / "data/lee-perry-smith";
-  const std::string attribution = licence_text(lps);
+  const std::string attribution = test::lee_perry_smith_licence(shared);
   const fs::path out = dir_ / "lps";
   const auto r = run_headforge("import --mesh " + quote((lps / "LeePerrySmith.obj").string()) + " --C " +
                                    quote((lps / "Map-COL.jpg").string()) + " --S " + quote((lps / "Map-SPEC.jpg").string()) +

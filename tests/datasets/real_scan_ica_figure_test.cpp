@@ -36,14 +36,6 @@ namespace fs = std::filesystem;
 // Face regions, by vertex: what the spatial check compares.
 enum Region : int { kNotFace = 0, kLips = 1, kCheeks = 2, kBeard = 3, kOtherFace = 4, kRegions = 5 };
 
-// The licence file's text without CRLF and trailing newlines: the attribution that travels with the data.
-std::string licence_text(const fs::path& lps) {
-  std::string s = test::slurp(lps / "LeePerrySmith_License.txt"), out;
-  for (char c : s)
-    if (c != '\r') out += c;
-  while (!out.empty() && out.back() == '\n') out.pop_back();
-  return out;
-}
 
 // Regions from positions in cm relative to the nose tip (the most forward vertex; +y up, +z forward): the mouth
 // below it, cheeks lateral of the nose, the beard on chin and jaw below the mouth. Extents are typical adult face
@@ -165,9 +157,7 @@ class RealScanIca : public test::TempDirTest {};
 
 TEST_F(RealScanIca, MelaninAndHemoglobinFollowTheFace) {
   HF_REQUIRE_SHARED(shared);
-  const fs::path lps = shared / "data/lee-perry-smith";
-  // 8.56 scene units across the shoulders -> 30 cm (--scale 3.5)
-  const ImportOptions o = test::lee_perry_smith_import(shared, dir_ / "lps", licence_text(lps));
+  const ImportOptions o = test::lee_perry_smith_import(shared, dir_ / "lps", test::lee_perry_smith_licence(shared));
   import_scan(o);
   PrepareOptions po;
   po.resolutions = {256};

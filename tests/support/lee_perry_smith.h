@@ -5,8 +5,19 @@
 #include <string>
 
 #include "datasets/scan_set/import_scan.h"
+#include "tests/support/cli_run.h"
 
 namespace hf::test {
+
+// The licence file's text without its CRLF line endings and trailing newlines: the attribution that travels with
+// the data (manifest, HDF5, figures).
+inline std::string lee_perry_smith_licence(const std::filesystem::path& shared) {
+  std::string s = slurp(shared / "data/lee-perry-smith/LeePerrySmith_License.txt"), out;
+  for (char c : s)
+    if (c != '\r') out += c;
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  return out;
+}
 
 inline data::ImportOptions lee_perry_smith_import(const std::filesystem::path& shared, const std::filesystem::path& out,
                                                   const std::string& attribution) {
