@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +50,8 @@ fs::path small_config(const std::string& name) {
   HF_FAIL("demo: cannot find configs/small/", name, " (run the demo from the source tree, or keep build/ inside it)");
 }
 
+constexpr const char* kDemoMarker = ".headforge-demo";
+
 class Stopwatch {
  public:
   double lap() {
@@ -67,8 +70,17 @@ void run_demo(const DemoOptions& o) {
   HF_CHECK(o.epochs >= 1, "demo: --epochs must be at least 1, got ", o.epochs);
   const fs::path out = o.out;
   std::error_code ec;
+  // A folder an earlier demo made (it holds the marker) is made anew; anything else that is not empty is refused.
+  const fs::path marker = out / kDemoMarker;
+  if (fs::exists(marker, ec)) {
+    fs::remove_all(out, ec);
+    HF_CHECK(!ec, "demo: cannot remove the earlier demo's output '", o.out, "' (", ec.message(), ")");
+  }
   HF_CHECK(!fs::exists(out, ec) || fs::is_empty(out, ec), "demo: --out '", o.out,
-           "' exists and is not empty (choose another folder or remove it)");
+           "' exists and is not empty, and no earlier demo made it (choose another folder or remove it)");
+  fs::create_directories(out, ec);
+  HF_CHECK(fs::is_directory(out), "demo: cannot create --out '", o.out, "' (", ec.message(), ")");
+  std::ofstream(marker) << "made by headforge demo; the next demo with this --out replaces this folder\n";
   Stopwatch clock;
   auto say = [&](const std::string& line) {
     if (!o.quiet) std::fprintf(stderr, "demo: %s\n", line.c_str());
