@@ -27,20 +27,20 @@ tiles=()
 for gender in female male; do
   for age in young adult old; do
     d="$WORK/$gender-$age"
-    "$HF" generate --geometry "$CKPT" --class gender=$gender --class age=$age --seed "$SEED" --preview --out "$d" 2>/dev/null
+    "$HF" generate --geometry "$CKPT" --class gender=$gender --class age=$age --seed "$SEED" --preview --out "$d"
     caption "$d/preview.png" "$d/tile.png" "gender=$gender age=$age (seed $SEED)"
     tiles+=("$d/tile.png")
   done
 done
 oiiotool "${tiles[@]}" --mosaic:pad=4 3x2 -o "${PREFIX}_classes.png"
 base="$WORK/base"
-"$HF" generate --geometry "$CKPT" --class gender=female --class age=adult --seed "$SEED" --preview --out "$base" 2>/dev/null
+"$HF" generate --geometry "$CKPT" --class gender=female --class age=adult --seed "$SEED" --preview --out "$base"
 front_caption "$base/preview.png" "$base/tile.png" "a head (female, adult)"
 tiles=("$base/tile.png")
 for part in nose chin; do
   for s in 1 2; do
     d="$WORK/$part-$s"
-    "$HF" generate --geometry "$CKPT" --from "$base/latent.yaml" --resample-part $part --seed $s --preview --out "$d" 2>/dev/null
+    "$HF" generate --geometry "$CKPT" --from "$base/latent.yaml" --resample-part $part --seed $s --preview --out "$d"
     front_caption "$d/preview.png" "$d/tile.png" "its $part resampled (seed $s)"
     tiles+=("$d/tile.png")
   done
