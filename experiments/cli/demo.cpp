@@ -149,7 +149,8 @@ void register_demo(CLI::App& app) {
   auto opts = std::make_shared<DemoOptions>();
   CLI::App* sub = app.add_subcommand(
       "demo", "Run the pipeline so far on the embedded default: synth -> prepare -> train geometry -> generate a head");
-  sub->add_option("--out", opts->out, "Folder for everything the demo makes (must not exist or be empty)")
+  sub->add_option("--out", opts->out,
+                  "Folder for everything the demo makes (new, empty, or an earlier demo's, which is replaced)")
       ->capture_default_str();
   sub->add_option("--subjects", opts->subjects, "Synthetic subjects")->capture_default_str();
   sub->add_option("--res", opts->res, "Map resolution")->capture_default_str();
