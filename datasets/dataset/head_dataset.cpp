@@ -1,5 +1,6 @@
 #include "datasets/dataset/head_dataset.h"
 
+#include "datasets/dataset/map_data.h"
 #include "datasets/dataset/template_h5.h"
 #include "framework/core/error.h"
 #include "framework/io/hdf5/h5file.h"
@@ -14,13 +15,8 @@ std::vector<int64_t> GeometryData::indices(uint8_t which) const {
 }
 
 GeometryData read_geometry_data(const std::filesystem::path& file) {
-  const io::H5File f = io::H5File::open(file);
+  const io::H5File f = open_dataset(file);
   const std::string name = file.string();
-  HF_CHECK(f.has_attr("/", "format") && f.attr_string("/", "format") == kDatasetFormat, name,
-           ": not a headforge dataset (no root attribute format = \"", kDatasetFormat, "\"; make one with headforge prepare)");
-  const int64_t version = f.attr_int("/", "version");
-  HF_CHECK(version >= 1 && version <= kDatasetVersion, name, ": dataset format version ", version,
-           ", this build reads versions 1 to ", kDatasetVersion);
   GeometryData d;
   d.file = file;
   d.synthetic = f.has_attr("/", "synthetic") && f.attr_int("/", "synthetic") != 0;

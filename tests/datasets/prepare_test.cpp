@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "datasets/dataset/head_dataset.h"
+#include "datasets/dataset/map_data.h"
 #include "framework/geometry/rigid_align.h"
 #include "framework/core/error.h"
 #include "framework/io/hdf5/h5file.h"
@@ -106,6 +107,38 @@ TEST_F(PrepareTest, WritesEveryDatasetWithItsShape) {
   EXPECT_EQ(d.num_subjects(), S);
   EXPECT_EQ(template_hash(d.tmpl), template_hash(set_.tmpl));
   EXPECT_EQ(d.ids[0], "s1000");
+}
+
+// The texture stages' reader: maps channels first, the C_alpha family, masks, split and texel size.
+TEST_F(PrepareTest, MapDataReadsTheMapsChannelsFirst) {
+  test::TinyScanSetOptions so;
+  so.with_alpha = so.with_M = true;
+  make(so);
+  prepare_dataset(scans(), out(), small());
+  const MapData d = read_map_data(out(), 16, {"M", "H", "A_alpha"});
+  EXPECT_EQ(d.num_subjects(), 6);
+  EXPECT_EQ(d.map("M").shape(), (Shape{6, 3, 16, 16}));
+  EXPECT_EQ(d.map("H").shape(), (Shape{6, 1, 16, 16}));
+  EXPECT_EQ(d.map("A_alpha").shape(), (Shape{6, 2, 3, 16, 16}));
+  EXPECT_EQ(d.alphas, (std::vector<double>{0.5, 2.0}));
+  EXPECT_EQ(d.masks.size(), 5u);
+  EXPECT_GT(d.texel_cm, 0.0);
+  EXPECT_EQ(d.template_hash, template_hash(set_.tmpl));
+  // Channels first: texel (row 3, column 5) of subject 2's M, channel 1, is the stored [2, 3, 5, 1].
+  const io::H5File f = io::H5File::open(out());
+  const std::vector<float> stored = f.read("/maps/16/M").to_vector<float>();
+  const std::vector<float> read = d.map("M").to_vector<float>();
+  EXPECT_EQ(read[((2 * 3 + 1) * 16 + 3) * 16 + 5], stored[((2 * 16 + 3) * 16 + 5) * 3 + 1]);
+  EXPECT_EQ(map_resolutions(f), (std::vector<int64_t>{16, 32}));
+  test::expect_error([&] { read_map_data(out(), 64, {"M"}); }, {"data.h5", "resolution 64", "16, 32", "--res 64"});
+  test::expect_error([&] { (void)d.map("C"); }, {"/maps/16/C", "not read"});
+}
+
+TEST_F(PrepareTest, MapDataWithoutAlphaFamilySaysSo) {
+  make();
+  prepare_dataset(scans(), out(), small());
+  test::expect_error([&] { read_map_data(out(), 16, {"A_alpha"}); }, {"data.h5", "/maps/16/A_alpha", "C_alpha"});
+  test::expect_error([&] { read_map_data(out(), 16, {"Q"}); }, {"data.h5", "'Q'"});
 }
 
 TEST_F(PrepareTest, AIsExactOnFewTrainingSubjectsAndAlignmentUndoesTheMotion) {
