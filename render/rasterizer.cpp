@@ -141,6 +141,25 @@ Fragments rasterize(const io::TriMesh& mesh, const Camera& camera, int64_t width
   return out;
 }
 
+// Thürmer and Wüthrich (1998): each face counts by its angle at the vertex, so a quad split towards a vertex weighs as
+// much as one split away from it (area weights count it twice and tilt the normal along a column of such quads, a
+// line in shading; issue 18).
+std::vector<Vec3> vertex_normals(const io::TriMesh& mesh) {
+  std::vector<Vec3> vn(mesh.positions.size(), Vec3{0.f, 0.f, 0.f});
+  for (const auto& t : mesh.faces) {
+    const Vec3 p[3] = {mesh.positions[static_cast<size_t>(t[0])], mesh.positions[static_cast<size_t>(t[1])],
+                       mesh.positions[static_cast<size_t>(t[2])]};
+    const Vec3 n = normalized(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 e1 = normalized(sub(p[(k + 1) % 3], p[k])), e2 = normalized(sub(p[(k + 2) % 3], p[k]));
+      const float angle = std::acos(std::clamp(dot(e1, e2), -1.f, 1.f));
+      for (int d = 0; d < 3; ++d) vn[static_cast<size_t>(t[k])][static_cast<size_t>(d)] += angle * n[static_cast<size_t>(d)];
+    }
+  }
+  for (auto& n : vn) n = normalized(n);
+  return vn;
+}
+
 Tensor render_mesh(const io::TriMesh& mesh, const Camera& camera, const Light& light, const Tensor* texture,
                    const RenderSettings& settings) {
   HF_CHECK(settings.supersample >= 1 && settings.supersample <= 16, "render: supersample must be in 1..16, got ",
@@ -191,18 +210,15 @@ Tensor render_mesh(const io::TriMesh& mesh, const Camera& camera, const Light& l
     for (double c : settings.vertex_colors.to_double_vector()) vcol.push_back(static_cast<float>(c));
   }
   const Fragments frag = rasterize(mesh, camera, W, H);
-  // Area-weighted vertex normals (the cross product's length is twice the area) and unit face normals.
   const int64_t F = mesh.num_faces();
-  std::vector<Vec3> fn(static_cast<size_t>(F)), vn(static_cast<size_t>(V), Vec3{0.f, 0.f, 0.f});
+  std::vector<Vec3> fn(static_cast<size_t>(F));
   for (int64_t f = 0; f < F; ++f) {
     const auto& t = mesh.faces[static_cast<size_t>(f)];
-    const Vec3 c = cross(sub(mesh.positions[static_cast<size_t>(t[1])], mesh.positions[static_cast<size_t>(t[0])]),
-                         sub(mesh.positions[static_cast<size_t>(t[2])], mesh.positions[static_cast<size_t>(t[0])]));
-    fn[static_cast<size_t>(f)] = normalized(c);
-    for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) vn[static_cast<size_t>(t[k])][static_cast<size_t>(d)] += c[static_cast<size_t>(d)];
+    fn[static_cast<size_t>(f)] =
+        normalized(cross(sub(mesh.positions[static_cast<size_t>(t[1])], mesh.positions[static_cast<size_t>(t[0])]),
+                         sub(mesh.positions[static_cast<size_t>(t[2])], mesh.positions[static_cast<size_t>(t[0])])));
   }
-  for (auto& n : vn) n = normalized(n);
+  const std::vector<Vec3> vn = vertex_normals(mesh);
   const Vec3 L = normalized(light.direction);
   const View view = make_view(camera);
   Tensor img = Tensor::empty({3, H, W}, DType::f32);

@@ -41,7 +41,7 @@ struct RenderSettings {
   Vec3 base_color{0.75f, 0.62f, 0.55f};  // linear albedo without texture or vertex colours
   bool texture_srgb = true;          // the texture holds sRGB-encoded values (decoded to linear before shading)
   bool output_srgb = true;           // encode the shaded linear result to sRGB (for viewing)
-  bool smooth_normals = true;        // interpolate area-weighted vertex normals; false: flat face normals
+  bool smooth_normals = true;        // interpolate angle-weighted vertex normals; false: flat face normals
   Tensor vertex_colors;              // optional float32 [V, 3] linear albedo per vertex (ignored with a texture)
   int64_t supersample = 1;           // k > 1: shade k x k samples per pixel and average them in linear light
 };
@@ -54,6 +54,9 @@ struct Fragments {
   std::vector<float> depth;                // [H*W] view-space distance along the viewing axis (+inf for background)
   int64_t covered_pixels() const;
 };
+
+// Unit vertex normals, angle-weighted (the shading's smooth normals); a vertex in no face gets (0, 0, 0).
+std::vector<Vec3> vertex_normals(const io::TriMesh& mesh);
 
 // Visibility only (z-buffer), parallel over bands of rows.
 Fragments rasterize(const io::TriMesh& mesh, const Camera& camera, int64_t width, int64_t height);

@@ -134,14 +134,10 @@ HeadTemplate builtin_head_template(const BuiltinHeadOptions& o) {
         if (i < fq0) q = i + C;  // the back chart runs from fq1 through the back seam to C + fq0
       }
       // Diagonals mirror about the centre line, so the triangulation is symmetric: a-c on the left, b-d on the right.
-      // The quads beside the two self-mirror columns (the front centre line and the back seam) alternate by row, so
-      // those columns' vertex fans are balanced: with every row alike both diagonals met each centre vertex from
-      // below, which tilted its normal, a crease in shading (issue 18).
+      // Every centre-column vertex keeps 6 neighbours (F's graph filters see the graph); its lopsided fan is balanced
+      // in shading by the renderer's angle-weighted normals (issue 18).
       const std::pair<int, int> a{q, j}, b{q + 1, j}, c{q + 1, j + 1}, d{q, j + 1};
-      const int col = ((i % C) + C) % C;
-      const bool split_ac = col == half - 1 || col == 0   ? j % 2 == 0
-                            : col == half || col == C - 1 ? j % 2 != 0
-                                                          : col < half;
+      const bool split_ac = ((i % C) + C) % C < half;
       if (split_ac) {
         add_tri(chart, {a, b, c});
         add_tri(chart, {a, c, d});

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -170,6 +172,29 @@ TEST(BuiltinHead, MirrorSymmetric) {
     ASSERT_NEAR(a[2], b[2], 1e-5) << v;
     ASSERT_EQ(t.vertex_part[v], t.vertex_part[static_cast<size_t>(mirror[v])]) << v;
   }
+}
+
+// F's Chebyshev filters see the mesh graph: the centre columns (front centre line and back seam) must not differ
+// from the rest. An earlier layout gave them 4 and 8 neighbours in turn, and F's heads a line down the middle.
+TEST(BuiltinHead, CentreColumnsHaveSixNeighbours) {
+  const HeadTemplate& t = head();
+  std::vector<std::set<int32_t>> nb(static_cast<size_t>(t.num_vertices()));
+  for (const auto& f : t.mesh.faces)
+    for (int k = 0; k < 3; ++k) {
+      nb[static_cast<size_t>(f[k])].insert(f[(k + 1) % 3]);
+      nb[static_cast<size_t>(f[k])].insert(f[(k + 2) % 3]);
+    }
+  const BuiltinHeadOptions o;
+  int centre = 0;
+  // Rings 1 .. rows - 2: the neck ring is the boundary and the top ring meets the crown vertex.
+  for (int j = 1; j + 1 < o.rows; ++j)
+    for (int i : {0, o.columns / 2}) {
+      const size_t v = static_cast<size_t>(j * o.columns + i);
+      ASSERT_NEAR(P(static_cast<int32_t>(v))[0], 0.f, 1e-5) << "vertex " << v << " should be on the centre line";
+      EXPECT_EQ(nb[v].size(), 6u) << "centre-column vertex " << v << " (ring " << j << ")";
+      ++centre;
+    }
+  EXPECT_EQ(centre, 2 * (o.rows - 2));
 }
 
 TEST(BuiltinHead, Masks) {

@@ -190,5 +190,58 @@ TEST(Rasterizer, RejectsBadInput) {
   test::expect_error([&] { render_mesh(no_uv, square_camera(1.f), Light{}, &tex); }, {"no UVs"});
 }
 
+// A sphere cap triangulated as the built-in head is (diagonals mirrored about the centre column, so its vertices'
+// fans are lopsided): the angle-weighted normals match the sphere's; area weights tilt the centre column (issue 18).
+TEST(Rasterizer, VertexNormalsIgnoreHowQuadsAreSplit) {
+  const int n = 9;  // columns and rows of a 9 x 9 grid; column 4 is the centre
+  const float radius = 10.f, step = 0.8f;
+  io::TriMesh m;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const float x = (i - 4) * step, y = (j - 4) * step;
+      m.positions.push_back({x, y, std::sqrt(radius * radius - x * x - y * y)});
+    }
+  auto at = [&](int i, int j) { return static_cast<int32_t>(j * n + i); };
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int32_t a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+      if (i < 4) {
+        m.faces.push_back({a, b, c});
+        m.faces.push_back({a, c, d});
+      } else {
+        m.faces.push_back({a, b, d});
+        m.faces.push_back({b, c, d});
+      }
+    }
+  const std::vector<Vec3> vn = vertex_normals(m);
+  double worst = 0, worst_area = 0;
+  for (int j = 1; j + 1 < n; ++j) {
+    const size_t v = static_cast<size_t>(at(4, j));
+    const auto& p = m.positions[v];
+    const double truth_y = p[1] / radius;
+    worst = std::max(worst, std::abs(std::asin(vn[v][1]) - std::asin(truth_y)));
+    // The area-weighted normal, for scale: what the shading used before.
+    double s[3] = {0, 0, 0};
+    for (const auto& f : m.faces)
+      if (f[0] == static_cast<int32_t>(v) || f[1] == static_cast<int32_t>(v) || f[2] == static_cast<int32_t>(v)) {
+        const auto &p0 = m.positions[static_cast<size_t>(f[0])], &p1 = m.positions[static_cast<size_t>(f[1])],
+                   &p2 = m.positions[static_cast<size_t>(f[2])];
+        const double e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]}, e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+        s[0] += e1[1] * e2[2] - e1[2] * e2[1];
+        s[1] += e1[2] * e2[0] - e1[0] * e2[2];
+        s[2] += e1[0] * e2[1] - e1[1] * e2[0];
+      }
+    const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    worst_area = std::max(worst_area, std::abs(std::asin(s[1] / len) - std::asin(truth_y)));
+  }
+  const double deg = 180.0 / 3.14159265358979;
+  EXPECT_LT(worst * deg, 0.1) << "angle-weighted normal off the sphere's";
+  EXPECT_GT(worst_area * deg, 0.5) << "the test's mesh should be one where area weights tilt the normal";
+  // Unit length, and a vertex in no face gets zero.
+  for (const auto& v : vn) EXPECT_NEAR(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), 1.0, 1e-5);
+  m.positions.push_back({0.f, 0.f, 0.f});
+  EXPECT_EQ(vertex_normals(m).back(), (Vec3{0.f, 0.f, 0.f}));
+}
+
 }  // namespace
 }  // namespace hf::render
