@@ -84,4 +84,10 @@ Tensor& kaiming_normal_(Tensor& t, Generator& gen, double a, FanMode mode) {
   return normal_(t, gen, 0.0, leaky_relu_gain(a) / std::sqrt(static_cast<double>(fan(t, mode))));
 }
 
+Tensor& fan_in_uniform_(Tensor& t, Generator& gen, int64_t fan_in) {
+  HF_CHECK(fan_in > 0, "fan_in_uniform_: fan_in must be positive, got ", fan_in);
+  const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
+  return uniform_(t, gen, -bound, bound);
+}
+
 }  // namespace hf::init

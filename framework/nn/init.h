@@ -31,4 +31,7 @@ Tensor& kaiming_uniform_(Tensor& t, Generator& gen, double a = 0.0, FanMode mode
 // N(0, std^2) with std = leaky_relu_gain(a) / sqrt(fan).
 Tensor& kaiming_normal_(Tensor& t, Generator& gen, double a = 0.0, FanMode mode = FanMode::fan_in);
 
+// U(-1/sqrt(fan_in), 1/sqrt(fan_in)): torch's default bias of Linear and the conv layers.
+Tensor& fan_in_uniform_(Tensor& t, Generator& gen, int64_t fan_in);
+
 }  // namespace hf::init
