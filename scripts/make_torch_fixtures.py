@@ -24,6 +24,7 @@ Binary format (all integers little-endian):
 Nothing follows the last tensor.
 """
 
+import functools
 import os
 import struct
 import sys
@@ -367,6 +368,169 @@ def part_encoder_case(name, seed):
     write_fixture(name, data)
 
 
+# --- pix2pix U-Net and SPADE multi-scale discriminator (spec 4.2, 4.3) ------------------------------------------
+# The classes below are junyanz/pytorch-CycleGAN-and-pix2pix models/networks.py UnetGenerator /
+# UnetSkipConnectionBlock and NVlabs/SPADE models/networks/discriminator.py MultiscaleDiscriminator /
+# NLayerDiscriminator with normalization.py get_nonspade_norm_layer, written out as there (same module tree, so the
+# same state-dict names), reduced to the options the tests use.
+
+class UnetSkipConnectionBlock(torch.nn.Module):
+    def __init__(self, outer_nc, inner_nc, input_nc=None, submodule=None, outermost=False, innermost=False,
+                 norm_layer=torch.nn.BatchNorm2d, use_dropout=False):
+        super().__init__()
+        self.outermost = outermost
+        use_bias = norm_layer is not torch.nn.BatchNorm2d
+        if input_nc is None:
+            input_nc = outer_nc
+        downconv = torch.nn.Conv2d(input_nc, inner_nc, kernel_size=4, stride=2, padding=1, bias=use_bias)
+        downrelu = torch.nn.LeakyReLU(0.2, True)
+        downnorm = norm_layer(inner_nc)
+        uprelu = torch.nn.ReLU(True)
+        upnorm = norm_layer(outer_nc)
+        if outermost:
+            upconv = torch.nn.ConvTranspose2d(inner_nc * 2, outer_nc, kernel_size=4, stride=2, padding=1)
+            down = [downconv]
+            up = [uprelu, upconv, torch.nn.Tanh()]
+            model = down + [submodule] + up
+        elif innermost:
+            upconv = torch.nn.ConvTranspose2d(inner_nc, outer_nc, kernel_size=4, stride=2, padding=1, bias=use_bias)
+            down = [downrelu, downconv]
+            up = [uprelu, upconv, upnorm]
+            model = down + up
+        else:
+            upconv = torch.nn.ConvTranspose2d(inner_nc * 2, outer_nc, kernel_size=4, stride=2, padding=1,
+                                              bias=use_bias)
+            down = [downrelu, downconv, downnorm]
+            up = [uprelu, upconv, upnorm]
+            model = down + [submodule] + up + ([torch.nn.Dropout(0.5)] if use_dropout else [])
+        self.model = torch.nn.Sequential(*model)
+
+    def forward(self, x):
+        if self.outermost:
+            return self.model(x)
+        return torch.cat([x, self.model(x)], 1)
+
+
+class UnetGenerator(torch.nn.Module):
+    def __init__(self, input_nc, output_nc, num_downs, ngf, norm_layer):
+        super().__init__()
+        unet_block = UnetSkipConnectionBlock(ngf * 8, ngf * 8, submodule=None, norm_layer=norm_layer, innermost=True)
+        for _ in range(num_downs - 5):
+            unet_block = UnetSkipConnectionBlock(ngf * 8, ngf * 8, submodule=unet_block, norm_layer=norm_layer)
+        unet_block = UnetSkipConnectionBlock(ngf * 4, ngf * 8, submodule=unet_block, norm_layer=norm_layer)
+        unet_block = UnetSkipConnectionBlock(ngf * 2, ngf * 4, submodule=unet_block, norm_layer=norm_layer)
+        unet_block = UnetSkipConnectionBlock(ngf, ngf * 2, submodule=unet_block, norm_layer=norm_layer)
+        self.model = UnetSkipConnectionBlock(output_nc, ngf, input_nc=input_nc, submodule=unet_block, outermost=True,
+                                             norm_layer=norm_layer)
+
+    def forward(self, x):
+        return self.model(x)
+
+
+def spade_norm_layer(norm_type):
+    def add_norm_layer(layer):
+        subnorm_type = norm_type
+        if norm_type.startswith("spectral"):
+            layer = torch.nn.utils.spectral_norm(layer)
+            subnorm_type = norm_type[len("spectral"):]
+        if subnorm_type == "none" or len(subnorm_type) == 0:
+            return layer
+        if getattr(layer, "bias", None) is not None:
+            delattr(layer, "bias")
+            layer.register_parameter("bias", None)
+        assert subnorm_type == "instance"
+        return torch.nn.Sequential(layer, torch.nn.InstanceNorm2d(layer.weight.size(0), affine=False))
+    return add_norm_layer
+
+
+class NLayerDiscriminator(torch.nn.Module):
+    def __init__(self, input_nc, ndf, n_layers_D, norm_D):
+        super().__init__()
+        kw = 4
+        padw = int(np.ceil((kw - 1.0) / 2))
+        nf = ndf
+        norm_layer = spade_norm_layer(norm_D)
+        sequence = [[torch.nn.Conv2d(input_nc, nf, kernel_size=kw, stride=2, padding=padw),
+                     torch.nn.LeakyReLU(0.2, False)]]
+        for n in range(1, n_layers_D):
+            nf_prev = nf
+            nf = min(nf * 2, 512)
+            stride = 1 if n == n_layers_D - 1 else 2
+            sequence += [[norm_layer(torch.nn.Conv2d(nf_prev, nf, kernel_size=kw, stride=stride, padding=padw)),
+                          torch.nn.LeakyReLU(0.2, False)]]
+        sequence += [[torch.nn.Conv2d(nf, 1, kernel_size=kw, stride=1, padding=padw)]]
+        for n in range(len(sequence)):
+            self.add_module("model" + str(n), torch.nn.Sequential(*sequence[n]))
+
+    def forward(self, x):
+        results = [x]
+        for submodel in self.children():
+            results.append(submodel(results[-1]))
+        return results[1:]
+
+
+class MultiscaleDiscriminator(torch.nn.Module):
+    def __init__(self, input_nc, num_D, ndf, n_layers_D, norm_D):
+        super().__init__()
+        for i in range(num_D):
+            self.add_module("discriminator_%d" % i, NLayerDiscriminator(input_nc, ndf, n_layers_D, norm_D))
+
+    def forward(self, x):
+        result = []
+        for D in self.children():
+            result.append(D(x))
+            x = F.avg_pool2d(x, kernel_size=3, stride=2, padding=[1, 1], count_include_pad=False)
+        return result
+
+
+def module_case(name, seed, net, x, outputs_of):
+    """net in float64 and training mode with its torch init (seeded); stored: x, the state dict before the forward
+    (parameters and buffers, float32-rounded values the float64 net also uses), every output, upstream gradients
+    g:<i> and the gradients grad:<name> of sum_i <out_i, g_i> in x and every parameter, and the buffers after the
+    forward (after:<name>: running statistics, spectral-norm u and v)."""
+    c = Case(seed)
+    with torch.no_grad():
+        for t in list(net.parameters()) + list(net.buffers()):
+            if t.is_floating_point():
+                t.copy_(t.float().double())
+    state = {k: v.detach().clone() for k, v in net.state_dict().items()}
+    x = x.double().requires_grad_(True)
+    outs = outputs_of(net(x))
+    gs = [c.randn(*o.shape) for o in outs]
+    params = dict(net.named_parameters())
+    objective = sum((o * g.double()).sum() for o, g in zip(outs, gs))
+    grads = torch.autograd.grad(objective, [x] + list(params.values()))
+    data = {"x": x.detach()}
+    for k, v in state.items():
+        data[k] = v if v.is_floating_point() else v.to(torch.int64)
+    for i, (o, g) in enumerate(zip(outs, gs)):
+        data[f"out:{i}"] = o.detach()
+        data[f"g:{i}"] = g
+    for k, g in zip(["x"] + list(params), grads):
+        data["grad:" + k] = g
+    for k, v in net.state_dict().items():
+        if v.is_floating_point() and k not in params:
+            data["after:" + k] = v.detach()
+    data["num_outputs"] = ints(len(outs))
+    write_fixture(name, data)
+
+
+def pix2pix_cases():
+    torch.manual_seed(1001)
+    unet = UnetGenerator(3, 2, 5, 2, torch.nn.BatchNorm2d).double().train()
+    x = Case(1002).randn(2, 3, 32, 32)
+    module_case("unet_batch_depth5", 1003, unet, x, lambda y: [y])
+    torch.manual_seed(1011)
+    norm = functools.partial(torch.nn.InstanceNorm2d, affine=False, track_running_stats=False)
+    unet = UnetGenerator(4, 3, 5, 2, norm).double().train()
+    x = Case(1012).randn(1, 4, 32, 32)
+    module_case("unet_instance_depth5", 1013, unet, x, lambda y: [y])
+    torch.manual_seed(1021)
+    disc = MultiscaleDiscriminator(5, 2, 2, 4, "spectralinstance").double().train()
+    x = Case(1022).randn(2, 5, 16, 16)
+    module_case("multiscale_discriminator", 1023, disc, x, lambda outs: [f for scale in outs for f in scale])
+
+
 def main():
     os.makedirs(OUT_DIR, exist_ok=True)
     for old in os.listdir(OUT_DIR):
@@ -447,6 +611,7 @@ def main():
 
     block_case("block_conv_in_lrelu_pool", 801)
     part_encoder_case("part_encoder_block", 901)
+    pix2pix_cases()
 
     total = sum(os.path.getsize(os.path.join(OUT_DIR, p)) for p in os.listdir(OUT_DIR))
     print(f"wrote {len(os.listdir(OUT_DIR))} fixtures, {total} bytes, to {os.path.normpath(OUT_DIR)}",
