@@ -1,0 +1,232 @@
+// The translator stages (issue 12; spec §4-6) on a tiny prepared dataset (6 subjects, 32² maps, alphas {0.5, 2}):
+// configs load; a few steps of every stage run and write the checkpoint layout (children G and D, optimisers G and
+// D); resumption is bit-exact; StepLR at the boundary epochs; the alpha plane changes G_A's output; a dataset without
+// /alphas is an error saying so; a loaded translator is deterministic in eval mode and matches the trained one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "datasets/prepare/prepare.h"
+#include "experiments/stages/stages.h"
+#include "experiments/stages/translator_schema.h"
+#include "experiments/stages/translator_train.h"
+#include "framework/autograd/engine.h"
+#include "framework/autograd/grad_mode.h"
+#include "framework/io/checkpoint/checkpoint.h"
+#include "framework/io/config/training.h"
+#include "framework/ops/ops.h"
+#include "models/pix2pix/translator_model.h"
+#include "tests/support/op_check.h"
+#include "tests/support/source_root.h"
+#include "tests/support/temp_dir.h"
+#include "tests/support/tiny_scan_set.h"
+
+namespace hf::stages {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kRoot = hf::test::source_root();
+
+// One tiny dataset with every map (and one without the alpha family) for the whole suite.
+class TranslatorStageTest : public test::TempDirTest {
+ protected:
+  static void SetUpTestSuite() {
+    shared_ = fs::temp_directory_path() / ("hf-translator-data-" + std::to_string(::getpid()));
+    fs::remove_all(shared_);
+    for (bool alpha : {true, false}) {
+      test::TinyScanSetOptions so;
+      so.with_M = so.with_displacement = true;
+      so.with_alpha = alpha;
+      const fs::path scans = shared_ / (alpha ? "scans" : "scans_no_alpha");
+      test::write_tiny_scan_set(scans, so);
+      data::PrepareOptions po;
+      po.resolutions = {32};
+      data::prepare_dataset(scans, shared_ / (alpha ? "data.h5" : "no_alpha.h5"), po);
+    }
+  }
+  static void TearDownTestSuite() { fs::remove_all(shared_); }
+  void SetUp() override {
+    TempDirTest::SetUp();
+    register_all();
+  }
+
+  // The small config shrunk: 32² maps, depth 4, ngf 4, D 2 x 2 layers of ndf 4, batch 2.
+  Config config(const std::string& stage, std::vector<std::string> extra = {}, const char* data = "data.h5") const {
+    std::vector<std::string> o{"data=" + (shared_ / data).string(), "res=32", "model.depth=4", "model.ngf=4",
+                               "discriminator.n_layers=2", "discriminator.ndf=4", "train.epochs=0",
+                               "train.steps=2", "train.checkpoint_every=0"};
+    if (stage == "displacement") o.push_back("patch=16");
+    o.insert(o.end(), extra.begin(), extra.end());
+    return load_training_config(kRoot / "configs/small" / (stage + ".yaml"), o);
+  }
+
+  train::TrainerOptions options(const Config& cfg, const std::string& out) const {
+    train::TrainerOptions t;
+    t.stage = cfg.type_of("");
+    t.name = "test";
+    t.model_type = cfg.type_of("model");
+    t.config_yaml = cfg.dump();
+    t.steps = cfg.get_int("train.steps");
+    t.checkpoint_every = cfg.get_int("train.checkpoint_every");
+    t.keep_last = cfg.get_int("train.keep_last");
+    t.out = dir_ / out;
+    t.quiet = true;
+    t.handle_signals = false;
+    return t;
+  }
+
+  std::unique_ptr<TranslatorTrainer> trainer(const std::string& stage, const Config& cfg, const std::string& out) {
+    return TranslatorTrainer::create(stage, cfg, options(cfg, out));
+  }
+
+  static std::string params_sha(const fs::path& ckpt) {
+    return io::tensors_sha256(io::load_checkpoint(ckpt).model.parameters);
+  }
+
+  static fs::path shared_;
+};
+
+fs::path TranslatorStageTest::shared_;
+
+TEST_F(TranslatorStageTest, ConfigsLoad) {
+  for (const std::string& s : translator_stages()) {
+    SCOPED_TRACE(s);
+    const Config small = load_training_config(kRoot / "configs/small" / (s + ".yaml"));
+    EXPECT_EQ(small.type_of(""), s);
+    EXPECT_EQ(small.type_of("model"), "unet");
+    EXPECT_EQ(small.get_int("res"), 64);
+    EXPECT_EQ(small.get_int("train.epochs"), 10);
+    const Config paper = load_training_config(kRoot / "configs/paper" / (s + ".yaml"));
+    EXPECT_EQ(paper.get_int("model.depth"), 8);
+    EXPECT_EQ(paper.get_int("model.ngf"), 64);
+    EXPECT_EQ(paper.get_int("discriminator.n_layers"), 4);
+    EXPECT_EQ(paper.get_int("train.epochs"), 300);
+    EXPECT_EQ(paper.get_int("train.batch"), 2);
+    EXPECT_DOUBLE_EQ(paper.get_double("optim.lr"), 1e-4);
+    EXPECT_EQ(paper.get_int("schedule.step_epochs"), 60);
+  }
+  EXPECT_EQ(load_training_config(kRoot / "configs/paper/skin_tone.yaml").get_int("res"), 256);
+  EXPECT_EQ(load_training_config(kRoot / "configs/paper/reflectance.yaml").get_int("res"), 512);
+}
+
+TEST_F(TranslatorStageTest, EveryStageRunsAFewStepsAndWritesTheLayout) {
+  const std::vector<std::pair<std::string, std::pair<int64_t, int64_t>>> channels{
+      {"skin_tone", {4, 3}}, {"reflectance", {4, 3}}, {"specular", {3, 1}}, {"displacement", {3, 1}}};
+  for (const auto& [stage, ch] : channels) {
+    SCOPED_TRACE(stage);
+    const Config cfg = config(stage);
+    auto t = trainer(stage, cfg, stage);
+    EXPECT_EQ(t->run(), train::RunOutcome::finished);
+    const io::Checkpoint ck = io::load_checkpoint(t->run_dir().checkpoint(2));
+    EXPECT_EQ(ck.model_type, "unet");
+    bool g = false, d = false, other = false;
+    for (const auto& [n, p] : ck.model.parameters) {
+      g |= n.rfind("G.", 0) == 0;
+      d |= n.rfind("D.", 0) == 0;
+      other |= n.rfind("G.", 0) != 0 && n.rfind("D.", 0) != 0;
+    }
+    EXPECT_TRUE(g && d && !other);
+    std::vector<std::string> opts;
+    for (const auto& [n, s] : ck.optimizers) opts.push_back(n);
+    EXPECT_EQ(opts, (std::vector<std::string>{"G", "D"}));
+    const pix2pix::LoadedTranslator lt = pix2pix::load_translator(t->run_dir().checkpoint(2));
+    EXPECT_EQ(lt.model->task().stage, stage);
+    EXPECT_EQ(lt.model->task().in_channels, ch.first);
+    EXPECT_EQ(lt.model->task().out_channels, ch.second);
+    if (stage == "displacement") {
+      EXPECT_EQ(lt.model->task().patch, 16);
+      EXPECT_GT(lt.model->task().texel_cm, 0.0);
+    }
+  }
+}
+
+TEST_F(TranslatorStageTest, ResumeIsBitExact) {
+  // Batch 2 over 5 x 2 skin-tone examples: 5 steps an epoch; the resume point (step 2) is mid-epoch, dropout on.
+  const Config straight_cfg = config("skin_tone", {"train.steps=4"});
+  auto straight = trainer("skin_tone", straight_cfg, "straight");
+  straight->run();
+  const std::string expected = params_sha(straight->run_dir().checkpoint(4));
+  const Config half_cfg = config("skin_tone", {"train.steps=2"});
+  auto first = trainer("skin_tone", half_cfg, "resumed");
+  first->run();
+  EXPECT_NE(params_sha(first->run_dir().checkpoint(2)), expected);
+  auto o = options(straight_cfg, "resumed");
+  o.resume = "auto";
+  auto second = TranslatorTrainer::create("skin_tone", straight_cfg, o);
+  EXPECT_EQ(second->run(), train::RunOutcome::finished);
+  EXPECT_EQ(params_sha(second->run_dir().checkpoint(4)), expected);
+  // The same for G_En's random crops.
+  const Config d2 = config("displacement", {"train.steps=2"}), d1 = config("displacement", {"train.steps=1"});
+  auto ds = trainer("displacement", d2, "d_straight");
+  ds->run();
+  trainer("displacement", d1, "d_resumed")->run();
+  auto od = options(d2, "d_resumed");
+  od.resume = "auto";
+  TranslatorTrainer::create("displacement", d2, od)->run();
+  EXPECT_EQ(params_sha(dir_ / "d_resumed/checkpoints/ckpt-2.h5"), params_sha(ds->run_dir().checkpoint(2)));
+}
+
+TEST_F(TranslatorStageTest, StepLRAtTheBoundaryEpochs) {
+  const Config cfg = config("specular", {"optim.lr=1e-4", "schedule.step_epochs=60", "schedule.gamma=0.1"});
+  auto t = trainer("specular", cfg, "lr");
+  const int64_t e = t->steps_per_epoch();
+  EXPECT_EQ(e, 3);  // 5 training subjects, batch 2
+  EXPECT_DOUBLE_EQ(t->learning_rate_at(0), 1e-4);
+  EXPECT_DOUBLE_EQ(t->learning_rate_at(59 * e), 1e-4);
+  EXPECT_DOUBLE_EQ(t->learning_rate_at(60 * e - 1), 1e-4);
+  EXPECT_NEAR(t->learning_rate_at(60 * e), 1e-5, 1e-18);
+  EXPECT_NEAR(t->learning_rate_at(119 * e), 1e-5, 1e-18);
+  EXPECT_NEAR(t->learning_rate_at(120 * e), 1e-6, 1e-18);
+}
+
+TEST_F(TranslatorStageTest, AlphaPlaneChangesTheOutput) {
+  auto t = trainer("skin_tone", config("skin_tone"), "alpha");
+  t->run();
+  pix2pix::TranslatorModel& m = t->translator();
+  m.eval();
+  const TranslatorData& d = t->data();
+  Generator crops(1);
+  const Tensor x = d.batch({0}, crops).input;  // subject 0 at the first alpha
+  const Tensor M = slice(x, 1, 0, 3);
+  auto with_alpha = [&](double a) {
+    NoGradGuard ng;
+    return m.G().forward(concat({M, alpha_planes({a}, 0.25, 3.0, 32, 32)}, 1), nullptr);
+  };
+  const Tensor lo = with_alpha(0.5), hi = with_alpha(2.0);
+  EXPECT_GT(max(abs(hi - lo)).item(), 1e-4);
+  // dA/dalpha != 0: the gradient of the output's sum in the alpha plane.
+  const Tensor plane = alpha_planes({1.0}, 0.25, 3.0, 32, 32).set_requires_grad(true);
+  const Tensor y = m.G().forward(concat({M, plane}, 1), nullptr);
+  const Tensor g = grad({sum(y)}, {plane})[0];
+  EXPECT_GT(sum(abs(g)).item(), 1e-6);
+}
+
+TEST_F(TranslatorStageTest, DatasetWithoutAlphasSaysSo) {
+  test::expect_error([&] { trainer("skin_tone", config("skin_tone", {}, "no_alpha.h5"), "x"); },
+                     {"skin_tone", "no_alpha.h5", "no /alphas", "C_alpha"});
+  test::expect_error([&] { trainer("skin_tone", config("skin_tone", {"alpha.held_out=[1.5]"}), "x"); },
+                     {"alpha.held_out value 1.5", "/alphas"});
+  test::expect_error([&] { trainer("specular", config("specular", {"res=64"}), "x"); },
+                     {"resolution 64", "it has 32"});
+  // The other stages do not need the alpha family.
+  EXPECT_NO_THROW(trainer("reflectance", config("reflectance", {}, "no_alpha.h5"), "y"));
+}
+
+TEST_F(TranslatorStageTest, LoadedTranslatorIsDeterministicAndMatchesTheTrainedOne) {
+  auto t = trainer("reflectance", config("reflectance"), "det");
+  t->run();
+  const pix2pix::LoadedTranslator lt = pix2pix::load_translator(t->run_dir().checkpoint(2));
+  Generator crops(1);
+  const Tensor xn = t->data().batch({0, 1}, crops).input;
+  const Tensor x = xn * 0.5 + 0.5;  // back to map values ([0, 1] maps)
+  const auto a = lt.model->translate(x).to_double_vector();
+  const auto b = lt.model->translate(x).to_double_vector();
+  EXPECT_EQ(a, b);
+  t->translator().eval();
+  EXPECT_EQ(t->translator().translate(x).to_double_vector(), a);
+  for (double v : a) ASSERT_TRUE(v >= 0 && v <= 1);  // C decoded from tanh's range
+}
+
+}  // namespace
+}  // namespace hf::stages
