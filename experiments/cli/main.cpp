@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     hf::cli::register_generate(app);
     hf::cli::register_encode(app);
     hf::cli::register_eval(app);
+    hf::cli::register_maps(app);
     hf::cli::register_pending(app);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -20,8 +20,6 @@ constexpr PendingVerb kPending[] = {
     {"edit", "Artist workflow: edit a generated head's geometry or texture", "a later artist-workflow issue"},
     {"render", "Preview renders of a head", "a later artist-workflow issue"},
     {"export", "Export a head for artists: glTF 2.0 / OBJ + MTL with every map", "a later artist-workflow issue"},
-    {"maps", "Deterministic map tools: normals from displacement (FFT), integrate, sobel, ica",
-     "a later texture issue"},
     {"experiment", "Reproduce a paper table end to end: table1, table2, table3", "a later evaluation issue"},
 };
 
