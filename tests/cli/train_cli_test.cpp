@@ -87,7 +87,7 @@ TEST(PendingVerbs, SayWhichIssueBringsThemAndExit1) {
   const std::pair<const char*, const char*> verbs[] = {
       {"retone", "artist-workflow"},
       {"edit", "artist-workflow"}, {"render", "artist-workflow"}, {"export", "artist-workflow"},
-      {"maps", "texture"},         {"eval fid", "evaluation"}, {"experiment table1", "evaluation"}};
+      {"eval fid", "evaluation"},  {"experiment table1", "evaluation"}};
   for (const auto& [verb, issue] : verbs) {
     SCOPED_TRACE(verb);
     auto r = run_headforge(std::string(verb) + " --some-arg x", kRoot);
@@ -116,8 +116,9 @@ TEST(TrainCli, HelpListsTheRegisteredStages) {
   auto r = run_headforge("train --help", kRoot);
   EXPECT_EQ(r.code, 0);
   EXPECT_HAS(r.out, "Stages:");
-  EXPECT_HAS(r.out, "  regression  an MLP fitted to a fixed synthetic 2-D regression");
-  EXPECT_HAS(r.out, "  geometry    the part-based mesh VAE F");
+  EXPECT_HAS(r.out, "  regression    an MLP fitted to a fixed synthetic 2-D regression");
+  EXPECT_HAS(r.out, "  geometry      the part-based mesh VAE F");
+  EXPECT_HAS(r.out, "  skin_tone     G_A: skin tone A");
 }
 
 }  // namespace
