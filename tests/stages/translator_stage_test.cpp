@@ -21,6 +21,7 @@
 #include "tests/support/source_root.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/tiny_scan_set.h"
+#include "tests/support/trainer_options.h"
 
 namespace hf::stages {
 namespace {
@@ -62,18 +63,7 @@ class TranslatorStageTest : public test::TempDirTest {
   }
 
   train::TrainerOptions options(const Config& cfg, const std::string& out) const {
-    train::TrainerOptions t;
-    t.stage = cfg.type_of("");
-    t.name = "test";
-    t.model_type = cfg.type_of("model");
-    t.config_yaml = cfg.dump();
-    t.steps = cfg.get_int("train.steps");
-    t.checkpoint_every = cfg.get_int("train.checkpoint_every");
-    t.keep_last = cfg.get_int("train.keep_last");
-    t.out = dir_ / out;
-    t.quiet = true;
-    t.handle_signals = false;
-    return t;
+    return test::trainer_options(cfg, cfg.type_of(""), dir_ / out);
   }
 
   std::unique_ptr<TranslatorTrainer> trainer(const std::string& stage, const Config& cfg, const std::string& out) {
