@@ -62,24 +62,31 @@ SkinToneError skin_tone_error(const pix2pix::TranslatorModel& ga, const data::Ma
   const Tensor& Aa = d.map("A_alpha");
   const Tensor skin = skin_of(d);
   const int64_t R = d.res;
+  int64_t k1 = -1;  // the subject's own tone, alpha = 1
+  for (size_t k = 0; k < d.alphas.size(); ++k)
+    if (std::abs(d.alphas[k] - 1.0) < 1e-9) k1 = static_cast<int64_t>(k);
   SkinToneError out;
   out.subjects = static_cast<int64_t>(subjects.size());
   for (size_t k = 0; k < d.alphas.size(); ++k) {
     SkinToneError::PerAlpha pa;
     pa.alpha = d.alphas[k];
     pa.trained = std::none_of(held_out.begin(), held_out.end(), [&](double h) { return std::abs(h - pa.alpha) < 1e-9; });
-    std::vector<double> all;
+    std::vector<double> all, change;
     for (int64_t s : subjects) {
       const Tensor x = concat({slice(M, 0, s, s + 1), Tensor::full({1, 1, R, R}, pa.alpha)}, 1);  // raw alpha
       const Tensor pred = select(ga.translate(x), 0, 0);
       const Tensor truth = select(select(Aa, 0, s), 0, static_cast<int64_t>(k));
       for (double v : texel_de(pred, truth, skin))
         if (v >= 0) all.push_back(v);
+      if (k1 >= 0)
+        for (double v : texel_de(select(select(Aa, 0, s), 0, k1), truth, skin))
+          if (v >= 0) change.push_back(v);
     }
     HF_CHECK(!all.empty(), "skin-tone error: no texels to compare");
     out.texels = static_cast<int64_t>(all.size()) / std::max<int64_t>(out.subjects, 1);
     pa.mean_de = mean_of(all);
     pa.p95_de = quantile(all, 0.95);
+    if (k1 >= 0) pa.change_de = mean_of(change);
     out.alphas.push_back(pa);
   }
   return out;

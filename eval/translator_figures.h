@@ -17,6 +17,7 @@ struct SkinToneError {
     bool trained = false;  // false: held out of training (alpha.held_out)
     double mean_de = 0;    // over the subjects' skin texels
     double p95_de = 0;
+    double change_de = -1;  // the truth's own change: dE of A_alpha[alpha] against A_alpha[1] (-1: no alpha 1)
   };
   std::vector<PerAlpha> alphas;
   int64_t subjects = 0;

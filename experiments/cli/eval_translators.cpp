@@ -58,10 +58,11 @@ void eval_skin_tone(const EvalTranslatorOptions& o) {
   text << "G_A dE2000 against A_alpha (" << o.split << " split, " << e.subjects << " subjects, " << e.texels
        << " skin texels each" << (d.synthetic ? ", SYNTHETIC" : "") << "):\n";
   for (const auto& a : e.alphas) {
-    j["alphas"].push_back({{"alpha", a.alpha}, {"trained", a.trained}, {"mean", a.mean_de}, {"p95", a.p95_de}});
+    j["alphas"].push_back({{"alpha", a.alpha}, {"trained", a.trained}, {"mean", a.mean_de}, {"p95", a.p95_de},
+                           {"truth_change_mean", a.change_de}});
     char line[160];
-    std::snprintf(line, sizeof line, "  alpha %5.2f %-9s mean %6.3f  p95 %6.3f\n", a.alpha,
-                  a.trained ? "trained" : "HELD OUT", a.mean_de, a.p95_de);
+    std::snprintf(line, sizeof line, "  alpha %5.2f %-9s mean %6.3f  p95 %6.3f  (truth vs alpha 1: %6.3f)\n",
+                  a.alpha, a.trained ? "trained" : "HELD OUT", a.mean_de, a.p95_de, a.change_de);
     text << line;
   }
   std::cout << (o.json ? j.dump() + "\n" : text.str());
