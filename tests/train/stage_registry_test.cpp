@@ -19,7 +19,8 @@ TEST(StageRegistry, EveryStageRegistersItselfWithHelpAndFactory) {
     EXPECT_FALSE(s->help.empty()) << s->name;
     EXPECT_TRUE(s->keys && s->register_components && s->create) << s->name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"geometry", "regression"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"displacement", "geometry", "reflectance", "regression", "skin_tone",
+                                             "specular"}));
 }
 
 TEST(StageRegistry, FillsAConfigTypeRegistry) {
@@ -32,13 +33,15 @@ TEST(StageRegistry, FillsAConfigTypeRegistry) {
 
   TypeRegistry all;
   train::StageRegistry::global().register_types(all);
-  EXPECT_EQ(all.names("stage"), (std::vector<std::string>{"geometry", "regression"}));
-  EXPECT_EQ(all.names("model"), (std::vector<std::string>{"mlp", "part_vae"}));
+  EXPECT_EQ(all.names("stage"), (std::vector<std::string>{"displacement", "geometry", "reflectance", "regression",
+                                                          "skin_tone", "specular"}));
+  EXPECT_EQ(all.names("model"), (std::vector<std::string>{"mlp", "part_vae", "unet"}));
+  EXPECT_EQ(all.names("discriminator"), (std::vector<std::string>{"multiscale_patch"}));
 }
 
 TEST(StageRegistry, UnknownStageNamesTheRegisteredOnes) {
   test::expect_error([] { train::StageRegistry::global().at("texture"); },
-                     {"stage 'texture'", "registered: geometry, regression"});
+                     {"stage 'texture'", "registered: displacement, geometry, reflectance, regression, skin_tone, specular"});
 }
 
 TEST(StageRegistry, ANameRegisteredTwiceIsAnError) {
