@@ -168,7 +168,7 @@ Tensor grid_subjects(const data::HeadTemplate& t, int64_t S, uint64_t seed, std:
 }
 
 void write_grid_dataset(const std::filesystem::path& file, int64_t nx, int64_t ny, int64_t S, uint64_t seed,
-                        int64_t test_every) {
+                        int64_t test_every, const GridExtra& extra) {
   const data::HeadTemplate t = grid_template(nx, ny);
   std::vector<int64_t> gender, age;
   const Tensor v = grid_subjects(t, S, seed, &gender, &age);
@@ -192,6 +192,7 @@ void write_grid_dataset(const std::filesystem::path& file, int64_t nx, int64_t n
     f.set_attr("/labels/gender", "classes", std::vector<std::string>{"female", "male"});
     f.write("/labels/age", Tensor::from_vector<int64_t>(age, {S}), io::H5File::Stored::int32);
     f.set_attr("/labels/age", "classes", std::vector<std::string>{"young", "old"});
+    if (extra) extra(f, gender, age);
   });
 }
 

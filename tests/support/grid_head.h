@@ -4,8 +4,11 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <vector>
 
 #include "datasets/template/head_template.h"
+#include "framework/io/hdf5/h5file.h"
 #include "models/mesh_vae/hierarchy/mesh_hierarchy.h"
 
 namespace hf::test {
@@ -26,7 +29,9 @@ Tensor grid_subjects(const data::HeadTemplate& t, int64_t S, uint64_t seed, std:
                      std::vector<int64_t>* age = nullptr);
 // A prepared-dataset HDF5 file (the geometry part of issue 5's layout: /vertices, /ids, /split, /labels/<name> with
 // `classes`, /template) of grid_subjects; every `test_every`-th subject is in the test split (0: none).
+// `extra` writes more datasets into the same file (the texture tests' maps), given the subjects' labels.
+using GridExtra = std::function<void(io::H5File&, const std::vector<int64_t>& gender, const std::vector<int64_t>& age)>;
 void write_grid_dataset(const std::filesystem::path& file, int64_t nx, int64_t ny, int64_t S, uint64_t seed,
-                        int64_t test_every = 5);
+                        int64_t test_every = 5, const GridExtra& extra = {});
 
 }  // namespace hf::test
