@@ -5,10 +5,14 @@
 // (template topology and UVs, cm, the dataset's aligned frame) with DIR/latent.yaml; --count N writes DIR/0000 ...
 // DIR/<N-1>. --from decodes a latent file again; with --resample-part only that part's block is drawn anew
 // (Aliari et al. 2023's per-part editing). Sample i uses random stream (seed, i), so --count does not change sample 0.
+// --texture CKPT [--texture-truncation psi] also writes DIR/maps/melanin_M.exr and DIR/maps/detail_H.png from the
+// texture generator G_ema (paper §3.2) for the head's own z_g and a z_t drawn next from the head's stream (with --from:
+// the stored z_t, or one from stream (seed, 0) when the file has none), recorded in latent.yaml.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +22,8 @@
 #include "framework/ops/shape.h"
 #include "models/mesh_vae/geometry_generator.h"
 #include "models/mesh_vae/latent_file.h"
+#include "models/stylegan2/texture_checkpoint.h"
+#include "models/stylegan2/texture_maps.h"
 #include "render/head_preview.h"
 
 namespace hf::cli {
@@ -34,6 +40,15 @@ struct GenerateOptions {
   bool count_given = false;
   double truncation = 1.0;
   bool preview = false;
+  std::string texture;
+  double texture_truncation = 1.0;
+};
+
+// The texture model of --texture and the z_t of the head being written.
+struct HeadTexture {
+  stylegan2::LoadedTexture* model = nullptr;  // null without --texture
+  double psi = 1.0;
+  std::vector<float> z_t;
 };
 
 mesh_vae::ClassRequest parse_classes(const std::vector<std::string>& flags) {
@@ -43,7 +58,7 @@ mesh_vae::ClassRequest parse_classes(const std::vector<std::string>& flags) {
 }
 
 void write_head(const mesh_vae::GeometryGenerator& g, const fs::path& dir, const std::vector<float>& z,
-                mesh_vae::LatentFile latent, bool preview) {
+                mesh_vae::LatentFile latent, bool preview, const HeadTexture& texture) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   HF_CHECK(fs::is_directory(dir), "--out '", dir.string(), "': cannot create the folder (", ec.message(), ")");
@@ -55,13 +70,26 @@ void write_head(const mesh_vae::GeometryGenerator& g, const fs::path& dir, const
   latent.params_sha256 = g.params_sha256();
   latent.template_hash = g.template_hash();
   latent.set_z(data::part_names(), z);
+  if (texture.model) {
+    stylegan2::LoadedTexture& t = *texture.model;
+    const auto zt = static_cast<int64_t>(texture.z_t.size());
+    const stylegan2::TextureMaps maps =
+        stylegan2::generate_texture_maps(*t.G, Tensor::from_vector<float>(texture.z_t, {1, zt}),
+                                         Tensor::from_vector<float>(z, {1, g.latent_dim()}), texture.psi);
+    stylegan2::write_texture_maps(dir, maps);
+    latent.texture_checkpoint = fs::absolute(t.checkpoint).lexically_normal().string();
+    latent.texture_params_sha256 = t.params_sha256;
+    latent.texture_truncation = texture.psi;
+    latent.z_t = texture.z_t;
+  }
   mesh_vae::write_latent_file(dir / "latent.yaml", latent);
 }
 
 void warn(const std::string& text) { std::cerr << "headforge: warning: " << text << "\n"; }
 
 // --from [--resample-part]: the stored latent again, or with one part's block drawn anew.
-void generate_from(const GenerateOptions& o, const mesh_vae::GeometryGenerator& g, const mesh_vae::ClassRequest& asked) {
+void generate_from(const GenerateOptions& o, const mesh_vae::GeometryGenerator& g, const mesh_vae::ClassRequest& asked,
+                   HeadTexture texture) {
   const mesh_vae::LatentFile in = mesh_vae::read_latent_file(o.from);
   HF_CHECK(in.template_hash == g.template_hash(), "--from '", o.from, "': the latent belongs to template ", in.template_hash,
            ", the checkpoint '", o.geometry, "' to template ", g.template_hash());
@@ -93,7 +121,18 @@ void generate_from(const GenerateOptions& o, const mesh_vae::GeometryGenerator& 
     out.truncation = o.truncation;
     out.mesh.clear();
   }
-  write_head(g, o.out, z, out, o.preview);
+  if (texture.model) {
+    const int64_t z_dim = texture.model->options.z_dim;
+    if (!in.z_t.empty()) {
+      HF_CHECK(static_cast<int64_t>(in.z_t.size()) == z_dim, "--from '", o.from, "': z_t has ", in.z_t.size(),
+               " numbers, the texture model '", o.texture, "' takes ", z_dim);
+      texture.z_t = in.z_t;
+    } else {
+      Generator gen(o.seed, 0);
+      texture.z_t = stylegan2::draw_texture_latent(z_dim, gen);
+    }
+  }
+  write_head(g, o.out, z, out, o.preview, texture);
   std::cerr << "headforge: wrote " << (fs::path(o.out) / "mesh.obj").string() << " and latent.yaml\n";
 }
 
@@ -107,15 +146,29 @@ void run_generate(const GenerateOptions& o) {
            "--class: with --from it only applies to --resample-part (the stored latent is decoded as it is)");
   if (!o.resample_part.empty()) mesh_vae::part_index(o.resample_part);  // an unknown part fails before loading
   const mesh_vae::ClassRequest asked = parse_classes(o.classes);
+  HF_CHECK(o.texture_truncation >= 0.0, "--texture-truncation ", o.texture_truncation, ": expected a value >= 0");
   const auto generator = mesh_vae::GeometryGenerator::open(o.geometry);
   const mesh_vae::GeometryGenerator& g = *generator;
-  if (!o.from.empty()) return generate_from(o, g, asked);
+  std::optional<stylegan2::LoadedTexture> tex;
+  HeadTexture texture;
+  if (!o.texture.empty()) {
+    tex = stylegan2::load_texture_generator(o.texture);
+    HF_CHECK(tex->z_g_dim == 0 || tex->z_g_dim == g.latent_dim(), "--texture '", o.texture, "' takes z_g of size ",
+             tex->z_g_dim, " but the geometry model '", o.geometry, "' makes z_g of size ", g.latent_dim());
+    if (!tex->geometry_params_sha256.empty() && tex->geometry_params_sha256 != g.params_sha256())
+      warn("--texture '" + o.texture + "' was trained with another geometry model (parameters " +
+           tex->geometry_params_sha256 + ", not " + g.params_sha256() + "); its z_g may mean something else here");
+    texture.model = &*tex;
+    texture.psi = o.texture_truncation;
+  }
+  if (!o.from.empty()) return generate_from(o, g, asked, texture);
 
   const mesh_vae::SamplingDistribution dist = g.class_sampler().resolve(asked);
   if (dist.fallback) warn(dist.warning);
   for (int64_t i = 0; i < o.count; ++i) {
     Generator gen(o.seed, static_cast<uint64_t>(i));
     const std::vector<float> z = mesh_vae::sample_latent(dist, o.truncation, gen);
+    if (texture.model) texture.z_t = stylegan2::draw_texture_latent(texture.model->options.z_dim, gen);
     mesh_vae::LatentFile latent;
     latent.source = "generate";
     latent.classes = dist.classes;
@@ -125,7 +178,7 @@ void run_generate(const GenerateOptions& o) {
     char name[32];
     std::snprintf(name, sizeof name, "%04lld", static_cast<long long>(i));
     const fs::path dir = o.count_given ? fs::path(o.out) / name : fs::path(o.out);
-    write_head(g, dir, z, latent, o.preview);
+    write_head(g, dir, z, latent, o.preview, texture);
   }
   std::cerr << "headforge: wrote " << o.count << (o.count == 1 ? " head" : " heads") << " under " << o.out << "\n";
 }
@@ -135,8 +188,8 @@ void run_generate(const GenerateOptions& o) {
 void register_generate(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
   CLI::App* sub = app.add_subcommand(
-      "generate", "Generate heads from a trained pipeline: geometry (mesh.obj + latent.yaml) from the geometry model "
-                  "[textures land with a later texture issue]");
+      "generate", "Generate heads from a trained pipeline: geometry (mesh.obj + latent.yaml) from the geometry model, "
+                  "and with --texture the M and H maps from the texture generator");
   sub->add_option("--geometry", o->geometry, "The geometry model's checkpoint (headforge train configs/*/geometry.yaml)")
       ->required();
   sub->add_option("--out", o->out, "Output folder: mesh.obj and latent.yaml (with --count N: 0000/ ... <N-1>/)")
@@ -149,6 +202,11 @@ void register_generate(CLI::App& app) {
   sub->add_option("--from", o->from, "A latent.yaml to decode again (or edit with --resample-part)");
   sub->add_option("--resample-part", o->resample_part,
                   "With --from: draw this part's latent block anew and keep every other block");
+  sub->add_option("--texture", o->texture,
+                  "A texture checkpoint (headforge train configs/*/texture.yaml): also write maps/melanin_M.exr and "
+                  "maps/detail_H.png from its EMA generator");
+  sub->add_option("--texture-truncation", o->texture_truncation, "Texture truncation psi (1: none; 0: w_avg)")
+      ->capture_default_str();
   sub->callback([o, count] {
     o->count_given = count->count() > 0;
     run_generate(*o);

@@ -100,6 +100,14 @@ void write_latent_file(const fs::path& path, const LatentFile& l) {
     for (size_t i = 0; i < block.size(); ++i) os << (i ? ", " : "") << shortest(block[i]);
     os << "]\n";
   }
+  if (!l.z_t.empty()) {
+    os << "texture_checkpoint: " << quoted(l.texture_checkpoint) << "\n";
+    os << "texture_params_sha256: " << quoted(l.texture_params_sha256) << "\n";
+    os << "texture_truncation: " << shortest(l.texture_truncation) << "\n";
+    os << "z_t: [";
+    for (size_t i = 0; i < l.z_t.size(); ++i) os << (i ? ", " : "") << shortest(l.z_t[i]);
+    os << "]\n";
+  }
   write_text_atomically(path, os.str());
 }
 
@@ -138,6 +146,14 @@ LatentFile read_latent_file(const fs::path& path) {
       const std::string part = kv.first.as<std::string>();
       HF_CHECK(kv.second.IsSequence(), "latent file '", name, "': z_g.", part, " should be a list of numbers");
       l.z_g.emplace_back(part, kv.second.as<std::vector<float>>());
+    }
+    if (root["z_t"]) {
+      HF_CHECK(root["z_t"].IsSequence() && root["z_t"].size() > 0, "latent file '", name,
+               "': z_t should be a non-empty list of numbers");
+      l.z_t = root["z_t"].as<std::vector<float>>();
+      l.texture_checkpoint = str("texture_checkpoint");
+      l.texture_params_sha256 = str("texture_params_sha256");
+      if (root["texture_truncation"]) l.texture_truncation = root["texture_truncation"].as<double>();
     }
   } catch (const YAML::Exception& e) {
     HF_FAIL("latent file '", name, "': ", e.what());

@@ -16,6 +16,10 @@
 //   z_g:
 //     cheeks: [0.12, -1.3, ...]             # part_latent numbers per part, in part_names() order
 //     ...
+//   texture_checkpoint: PATH                # optional, with generate --texture (paper §3.2's G):
+//   texture_params_sha256: HEX              #   the texture checkpoint, its parameter hash,
+//   texture_truncation: 1                   #   psi and the texture latent z_t
+//   z_t: [0.3, ...]
 // Numbers are written in the shortest form that reads back to the same float32, so a block copied through a file
 // stays bit-identical.
 #pragma once
@@ -45,6 +49,11 @@ struct LatentFile {
   std::string resampled_part;  // empty unless source == resample
   std::string mesh;            // empty unless source == encode
   std::vector<std::pair<std::string, std::vector<float>>> z_g;  // part name -> its block, part order
+  // The texture of the head (generate --texture); z_t empty when the file has none.
+  std::string texture_checkpoint;
+  std::string texture_params_sha256;
+  double texture_truncation = 1.0;
+  std::vector<float> z_t;
 
   // The blocks concatenated in order, float32 [D].
   std::vector<float> z() const;

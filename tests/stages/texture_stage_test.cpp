@@ -14,7 +14,10 @@
 #include "framework/io/checkpoint/checkpoint.h"
 #include "framework/io/checkpoint/record_tensors.h"
 #include "framework/io/config/training.h"
+#include "framework/io/image/image.h"
 #include "framework/ops/ops.h"
+#include "models/mesh_vae/latent_file.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/grid_head.h"
 #include "tests/support/op_check.h"
 #include "tests/support/source_root.h"
@@ -237,6 +240,50 @@ TEST_F(TextureStageTest, BadInputsAreNamed) {
       [&] { TextureTrainer::create(config({"geometry=" + other.string()}), options(config(), "c")); });
   EXPECT_NE(msg.find("trained on template"), std::string::npos) << msg;
   EXPECT_NE(msg.find("has template"), std::string::npos) << msg;
+}
+
+TEST_F(TextureStageTest, GenerateWritesReproducibleMapsAndRecordsZt) {
+  const Config cfg = config({"train.steps=2"});
+  auto t = TextureTrainer::create(cfg, options(cfg, "gen"));
+  t->run();
+  const fs::path tex = t->run_dir().checkpoint(2);
+  const std::string base = "generate --geometry '" + geometry_.string() + "' --texture '" + tex.string() +
+                           "' --seed 3 --texture-truncation 0.7 --out ";
+  const auto a = test::run_headforge(base + "'" + (dir_ / "a").string() + "'", dir_);
+  ASSERT_EQ(a.code, 0) << a.err;
+  const auto b = test::run_headforge(base + "'" + (dir_ / "b").string() + "'", dir_);
+  ASSERT_EQ(b.code, 0) << b.err;
+  for (const char* f : {"maps/melanin_M.exr", "maps/detail_H.png"}) {
+    ASSERT_TRUE(fs::exists(dir_ / "a" / f)) << f;
+    EXPECT_EQ(test::slurp(dir_ / "a" / f), test::slurp(dir_ / "b" / f)) << f;
+  }
+  const io::ImageInfo m = io::probe_image(dir_ / "a/maps/melanin_M.exr");
+  EXPECT_EQ(m.channels, 3);
+  EXPECT_EQ(m.width, 16);
+  EXPECT_EQ(m.pixel_type, "float");
+  const io::ImageInfo h = io::probe_image(dir_ / "a/maps/detail_H.png");
+  EXPECT_EQ(h.channels, 1);
+  EXPECT_EQ(h.pixel_type, "uint16");
+  const mesh_vae::LatentFile l = mesh_vae::read_latent_file(dir_ / "a/latent.yaml");
+  EXPECT_EQ(l.z_t.size(), 4u);
+  EXPECT_DOUBLE_EQ(l.texture_truncation, 0.7);
+  EXPECT_EQ(l.texture_params_sha256, io::tensors_sha256(io::load_checkpoint(tex).model.parameters));
+  // --from keeps z_t bit-identical; resampling the nose changes z_g and hence the texture, z_t fixed.
+  const auto c = test::run_headforge("generate --geometry '" + geometry_.string() + "' --texture '" + tex.string() +
+                                         "' --texture-truncation 0.7 --from '" + (dir_ / "a/latent.yaml").string() +
+                                         "' --resample-part nose --seed 9 --out '" + (dir_ / "c").string() + "'",
+                                     dir_);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const mesh_vae::LatentFile lc = mesh_vae::read_latent_file(dir_ / "c/latent.yaml");
+  EXPECT_EQ(lc.z_t, l.z_t);
+  EXPECT_NE(lc.z(), l.z());
+  EXPECT_NE(test::slurp(dir_ / "c/maps/melanin_M.exr"), test::slurp(dir_ / "a/maps/melanin_M.exr"));
+  // Not a texture checkpoint: exit 1 naming it.
+  const auto bad = test::run_headforge("generate --geometry '" + geometry_.string() + "' --texture '" +
+                                           geometry_.string() + "' --out '" + (dir_ / "d").string() + "'",
+                                       dir_);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("not a texture generator"), std::string::npos) << bad.err;
 }
 
 }  // namespace
