@@ -1,6 +1,7 @@
 // Config keys of stage `geometry` and of its model type `part_vae` (spec §2.2; issue 6).
 #include "experiments/stages/geometry_schema.h"
 
+#include "experiments/stages/epochs.h"
 #include "models/mesh_vae/part_vae.h"
 
 namespace hf::stages {
@@ -19,10 +20,7 @@ Schema geometry_schema() {
   s.add(KeySpec::number("loss.control_growth", 1.1, "C is multiplied by this every epoch").above(0));
   s.add(KeySpec::number("loss.control_range", 10.0, "the part-control loss draws a part's latent from U(-r, r)")
             .above(0));
-  s.add(KeySpec::integer("train.epochs", 0,
-                         "epochs (> 0: train.steps becomes epochs x ceil(training subjects / batch); 0: use "
-                         "train.steps)")
-            .at_least(0));
+  s.add(train_epochs_key());
   return s;
 }
 

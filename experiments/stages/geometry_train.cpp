@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "experiments/stages/epochs.h"
 #include "experiments/stages/geometry_schema.h"
 #include "framework/core/error.h"
 #include "framework/ops/arith.h"
@@ -26,8 +27,7 @@ std::vector<int64_t> train_subjects(const data::GeometryData& d) {
 }
 
 int64_t steps_per_epoch_of(const data::GeometryData& d, int64_t batch) {
-  const auto n = static_cast<int64_t>(train_subjects(d).size());
-  return (n + batch - 1) / batch;
+  return steps_per_epoch(static_cast<int64_t>(train_subjects(d).size()), batch);
 }
 
 // Non-finite vertices would only surface later as a NaN loss; name the subject instead.

@@ -1,6 +1,7 @@
 // Config keys of stage `texture` and of its model type `stylegan2` (spec §3.5, §3.8; issue 11).
 #include "experiments/stages/texture_schema.h"
 
+#include "experiments/stages/epochs.h"
 #include "models/stylegan2/stylegan2_options.h"
 
 namespace hf::stages {
@@ -27,10 +28,7 @@ Schema texture_schema() {
   s.add(KeySpec::number("loss.pl_decay", 0.01, "decay of the path-length running mean").at_least(0).at_most(1));
   s.add(KeySpec::number("loss.style_mixing", 0.9, "style-mixing probability").at_least(0).at_most(1));
   s.add(KeySpec::number("ema.kimg", 10.0, "half-life of G_ema in thousands of images").above(0));
-  s.add(KeySpec::integer("train.epochs", 0,
-                         "epochs (> 0: train.steps becomes epochs x ceil(training subjects / batch); 0: use "
-                         "train.steps)")
-            .at_least(0));
+  s.add(train_epochs_key());
   return s;
 }
 

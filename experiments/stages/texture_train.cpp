@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "datasets/dataset/head_dataset.h"
+#include "experiments/stages/epochs.h"
 #include "experiments/stages/texture_schema.h"
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
@@ -83,7 +84,7 @@ std::unique_ptr<TextureTrainer> TextureTrainer::create(const Config& cfg, train:
   const int64_t epochs = cfg.get_int("train.epochs");
   const auto n = static_cast<int64_t>(d.train.size());
   const int64_t batch = cfg.get_int("train.batch");
-  if (epochs > 0) options.steps = epochs * ((n + batch - 1) / batch);
+  if (epochs > 0) options.steps = epochs * steps_per_epoch(n, batch);
   return std::make_unique<TextureTrainer>(cfg, std::move(options), std::move(d));
 }
 
