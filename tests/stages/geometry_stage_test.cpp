@@ -21,6 +21,7 @@
 #include "tests/support/grid_head.h"
 #include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/trainer_options.h"
 #include "tests/support/source_root.h"
 
 namespace hf::stages {
@@ -47,18 +48,7 @@ class GeometryStageTest : public test::TempDirTest {
   }
 
   train::TrainerOptions options(const Config& cfg, const std::string& out) const {
-    train::TrainerOptions t;
-    t.stage = "geometry";
-    t.name = "test";
-    t.model_type = cfg.type_of("model");
-    t.config_yaml = cfg.dump();
-    t.steps = cfg.get_int("train.steps");
-    t.checkpoint_every = cfg.get_int("train.checkpoint_every");
-    t.keep_last = cfg.get_int("train.keep_last");
-    t.out = dir_ / out;
-    t.quiet = true;
-    t.handle_signals = false;
-    return t;
+    return test::stage_options(cfg, "geometry", dir_ / out);
   }
 
   static std::string params_sha(const fs::path& ckpt) {

@@ -22,6 +22,7 @@
 #include "tests/support/op_check.h"
 #include "tests/support/source_root.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/trainer_options.h"
 
 namespace hf::stages {
 namespace {
@@ -62,15 +63,7 @@ class TextureStageTest : public test::TempDirTest {
         {"data=" + data_.string(), "model.cheb_k=2", "train.batch=4", "train.epochs=0", "train.steps=2",
          "train.checkpoint_every=0", "model.full_factors=[4]", "model.part_factors=[2]",
          "model.encoder_channels=[4]", "model.decoder_channels=[4]"});
-    train::TrainerOptions t;
-    t.stage = "geometry";
-    t.name = "geo";
-    t.model_type = g.type_of("model");
-    t.config_yaml = g.dump();
-    t.steps = 2;
-    t.out = suite_dir_ / "geo";
-    t.quiet = true;
-    t.handle_signals = false;
+    train::TrainerOptions t = test::stage_options(g, "geometry", suite_dir_ / "geo");
     auto trainer = GeometryTrainer::create(g, t);
     trainer->run();
     geometry_ = trainer->run_dir().checkpoint(2);
@@ -92,18 +85,7 @@ class TextureStageTest : public test::TempDirTest {
   }
 
   train::TrainerOptions options(const Config& cfg, const std::string& out) const {
-    train::TrainerOptions t;
-    t.stage = "texture";
-    t.name = "test";
-    t.model_type = cfg.type_of("model");
-    t.config_yaml = cfg.dump();
-    t.steps = cfg.get_int("train.steps");
-    t.checkpoint_every = cfg.get_int("train.checkpoint_every");
-    t.keep_last = cfg.get_int("train.keep_last");
-    t.out = dir_ / out;
-    t.quiet = true;
-    t.handle_signals = false;
-    return t;
+    return test::stage_options(cfg, "texture", dir_ / out);
   }
 
   static std::vector<std::string> names(const NamedTensors& t) {
