@@ -3,7 +3,7 @@ include(GoogleTest)
 file(GLOB_RECURSE HF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 file(GLOB HF_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(headforge-tests ${HF_TEST_SOURCES} ${HF_TEST_SUPPORT})
-target_link_libraries(headforge-tests PRIVATE hf_stages hf_framework GTest::gtest GTest::gtest_main)
+target_link_libraries(headforge-tests PRIVATE hf_stages hf_eval hf_framework GTest::gtest GTest::gtest_main)
 # CLI tests run build/headforge as a subprocess.
 add_dependencies(headforge-tests headforge)
 target_include_directories(headforge-tests PRIVATE ${PROJECT_SOURCE_DIR})
