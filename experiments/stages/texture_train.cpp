@@ -121,15 +121,14 @@ TextureTrainer::TextureTrainer(const Config& cfg, train::TrainerOptions options,
   adam_D_M_ = std::make_unique<Adam>(model_->D_M->parameters(), d_opt);
   adam_D_H_ = std::make_unique<Adam>(model_->D_H->parameters(), d_opt);
   adam_D_MH_ = std::make_unique<Adam>(model_->D_MH->parameters(), d_opt);
-  // The sample grid: 4 heads, z_t from their own stream, z_g of the first training subjects.
+  // The sample grid: the first 4 training subjects' real maps, and G_ema's for their z_g with fixed z_t.
   Generator grid(seed_of(cfg), 31);
   const int64_t n = 4;
   grid_z_ = Tensor::randn({n, opt.z_dim}, grid);
-  if (data_.z_g.defined()) {
-    std::vector<int64_t> idx;
-    for (int64_t i = 0; i < n; ++i) idx.push_back(i % data_.z_g.size(0));
-    grid_c_ = index_rows(data_.z_g, idx).contiguous_copy();
-  }
+  std::vector<int64_t> idx;
+  for (int64_t i = 0; i < n; ++i) idx.push_back(i % data_.reals.size(0));
+  grid_real_ = index_rows(data_.reals, idx).contiguous_copy();
+  if (data_.z_g.defined()) grid_c_ = index_rows(data_.z_g, idx).contiguous_copy();
 }
 
 std::vector<std::pair<std::string, Optimizer*>> TextureTrainer::optimizers() {
@@ -245,11 +244,11 @@ Tensor TextureTrainer::sample_grid() {
   stylegan2::TextureGenerator& G = *ema_holder_->G;
   const Tensor img = G.forward(grid_z_, grid_c_, 1.0, stylegan2::Noise{stylegan2::NoiseMode::constant, nullptr});
   const int64_t n = img.size(0), R = img.size(2);
-  const Tensor unit = clamp((img + 1.0) * 0.5, 0.0, 1.0);
-  const Tensor M = stylegan2::melanin_map(unit);                                           // [n, 3, R, R]
-  const Tensor H = expand(stylegan2::detail_map(unit), {n, 3, R, R});                      // grey
-  const Tensor rows = stack({M, H}, 0);                                                    // [2, n, 3, R, R]
-  return reshape(contiguous(permute(rows, {2, 0, 3, 1, 4})), {3, 2 * R, n * R});           // M row above H row
+  const Tensor fake = clamp((img + 1.0) * 0.5, 0.0, 1.0), real = clamp((grid_real_ + 1.0) * 0.5, 0.0, 1.0);
+  auto grey = [&](const Tensor& t) { return expand(stylegan2::detail_map(t), {n, 3, R, R}); };
+  // Rows: real M, G_ema's M (three channels as RGB), real H, G_ema's H (grey); [4, n, 3, R, R].
+  const Tensor rows = stack({stylegan2::melanin_map(real), stylegan2::melanin_map(fake), grey(real), grey(fake)}, 0);
+  return reshape(contiguous(permute(rows, {2, 0, 3, 1, 4})), {3, 4 * R, n * R});
 }
 
 namespace {

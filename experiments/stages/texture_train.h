@@ -76,7 +76,7 @@ class TextureTrainer : public train::Trainer {
   std::shared_ptr<stylegan2::TextureEma> ema_holder_;
   std::unique_ptr<EMA> ema_;
   std::unique_ptr<Adam> adam_G_, adam_D_M_, adam_D_H_, adam_D_MH_;
-  Tensor grid_z_, grid_c_;  // the sample grid's fixed z_t and z_g
+  Tensor grid_z_, grid_c_, grid_real_;  // the sample grid's fixed z_t, z_g and its subjects' real maps
 };
 
 }  // namespace hf::stages

@@ -160,10 +160,13 @@ TEST_F(TextureStageTest, OverfitsEightMapsWithoutNaNAndWritesTheLayout) {
   for (const char* key : {"\"G\"", "\"D_M\"", "\"D_H\"", "\"D_MH\"", "\"r1_M\"", "\"r1_H\"", "\"r1_MH\"", "\"pl\""})
     EXPECT_NE(all.str().find(key), std::string::npos) << key << " not in " << all.str();
   EXPECT_EQ(all.str().find("nan"), std::string::npos) << all.str();
-  bool grid = false;
+  fs::path grid;
   for (const auto& e : fs::directory_iterator(t->run_dir().root()))
-    grid = grid || e.path().filename().string().rfind("samples-", 0) == 0;
-  EXPECT_TRUE(grid);
+    if (e.path().filename().string().rfind("samples-", 0) == 0) grid = e.path();
+  ASSERT_FALSE(grid.empty());
+  const io::ImageInfo gi = io::probe_image(grid);  // rows real M, G's M, real H, G's H of 4 subjects
+  EXPECT_EQ(gi.width, 4 * kRes);
+  EXPECT_EQ(gi.height, 4 * kRes);
   // G_ema moved towards G with the configured half-life: beta = 0.5^(batch / (kimg * 1000)).
   EXPECT_DOUBLE_EQ(t->ema_beta(), std::pow(0.5, 4.0 / 100.0));
   // The loader for the verbs gives G_ema back.
