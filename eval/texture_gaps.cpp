@@ -95,11 +95,12 @@ TextureGaps model_texture_gaps(stylegan2::TextureGenerator& G, const mesh_vae::G
   HF_CHECK(count >= 2, "texture gaps: at least 2 heads per class, got ", count);
   HF_CHECK(G.resolution == masks.res, "texture gaps: G makes ", G.resolution, "^2 maps, the masks are ", masks.res,
            "^2");
-  auto figures = [&](const ClassPair& c, bool beard) {
+  // The four classes draw from disjoint streams, so even an unconditioned G's two classes are independent draws.
+  auto figures = [&](const ClassPair& c, bool beard, uint64_t block) {
     const mesh_vae::SamplingDistribution dist = F.class_sampler().resolve({c});
     std::vector<float> zg, zt;
     for (int64_t i = 0; i < count; ++i) {
-      Generator gen(seed, static_cast<uint64_t>(i));
+      Generator gen(seed, block * static_cast<uint64_t>(count) + static_cast<uint64_t>(i));
       const std::vector<float> z = mesh_vae::sample_latent(dist, 1.0, gen);
       const std::vector<float> t = stylegan2::draw_texture_latent(G.options.z_dim, gen);
       zg.insert(zg.end(), z.begin(), z.end());
@@ -126,8 +127,8 @@ TextureGaps model_texture_gaps(stylegan2::TextureGenerator& G, const mesh_vae::G
     return out;
   };
   TextureGaps out;
-  out.group = gap_of(figures(classes.group_a, false), figures(classes.group_b, false));
-  out.beard = gap_of(figures(classes.beard_a, true), figures(classes.beard_b, true));
+  out.group = gap_of(figures(classes.group_a, false, 0), figures(classes.group_b, false, 1));
+  out.beard = gap_of(figures(classes.beard_a, true, 2), figures(classes.beard_b, true, 3));
   return out;
 }
 

@@ -43,7 +43,8 @@ std::pair<std::vector<double>, std::vector<double>> melanin_figures(const Tensor
 TextureGaps dataset_texture_gaps(const data::MapData& maps, const data::GeometryData& labels, uint8_t split,
                                  const GapClasses& classes = {});
 
-// The gaps on `count` generated heads per class (head i of a class: random stream (seed, i) for z_g then z_t).
+// The gaps on `count` generated heads per class: head i of the k-th class (group A, group B, beard A, beard B) draws
+// z_g then z_t from random stream (seed, k count + i).
 TextureGaps model_texture_gaps(stylegan2::TextureGenerator& G, const mesh_vae::GeometryGenerator& F,
                                const data::MapData& masks, int64_t count, uint64_t seed, double psi = 1.0,
                                const GapClasses& classes = {});

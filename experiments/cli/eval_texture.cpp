@@ -96,7 +96,7 @@ void register_eval_texture(CLI::App* eval) {
   sub->add_option("--data", o->data, "The prepared dataset (its M maps, masks and labels at G's resolution)")
       ->required();
   sub->add_option("--count", o->count, "Heads per class")->capture_default_str();
-  sub->add_option("--seed", o->seed, "Random seed (head i of a class: stream (seed, i))")->capture_default_str();
+  sub->add_option("--seed", o->seed, "Random seed (head i of the k-th class: stream (seed, k count + i))")->capture_default_str();
   sub->add_option("--truncation", o->psi, "Texture truncation psi")->capture_default_str();
   sub->add_option("--group-a", o->group_a, "label=value of the group gap's first class")->capture_default_str();
   sub->add_option("--group-b", o->group_b, "label=value of the group gap's second class")->capture_default_str();
