@@ -19,7 +19,7 @@ TEST(StageRegistry, EveryStageRegistersItselfWithHelpAndFactory) {
     EXPECT_FALSE(s->help.empty()) << s->name;
     EXPECT_TRUE(s->keys && s->register_components && s->create) << s->name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"geometry", "regression"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"geometry", "regression", "texture"}));
 }
 
 TEST(StageRegistry, FillsAConfigTypeRegistry) {
@@ -32,13 +32,13 @@ TEST(StageRegistry, FillsAConfigTypeRegistry) {
 
   TypeRegistry all;
   train::StageRegistry::global().register_types(all);
-  EXPECT_EQ(all.names("stage"), (std::vector<std::string>{"geometry", "regression"}));
-  EXPECT_EQ(all.names("model"), (std::vector<std::string>{"mlp", "part_vae"}));
+  EXPECT_EQ(all.names("stage"), (std::vector<std::string>{"geometry", "regression", "texture"}));
+  EXPECT_EQ(all.names("model"), (std::vector<std::string>{"mlp", "part_vae", "stylegan2"}));
 }
 
 TEST(StageRegistry, UnknownStageNamesTheRegisteredOnes) {
-  test::expect_error([] { train::StageRegistry::global().at("texture"); },
-                     {"stage 'texture'", "registered: geometry, regression"});
+  test::expect_error([] { train::StageRegistry::global().at("skin_tone"); },
+                     {"stage 'skin_tone'", "registered: geometry, regression, texture"});
 }
 
 TEST(StageRegistry, ANameRegisteredTwiceIsAnError) {
