@@ -219,8 +219,10 @@ TEST_F(TextureStageTest, BadInputsAreNamed) {
                      {"geometry=CKPT", "model.conditioning=none"});
   test::expect_error([&] { TextureTrainer::create(config({"res=32"}), options(config(), "b")); },
                      {"no maps at resolution 32", "it has 16"});
-  // A geometry model of another template (the built-in head's fixture): both hashes named.
-  const fs::path other = kRoot / "tests/fixtures/geometry_d9cf066.h5";
+  // A geometry model of another template (the built-in head's fixture, copied: opening it caches a hierarchy beside
+  // it): both hashes named.
+  const fs::path other = dir_ / "other_geometry.h5";
+  fs::copy_file(kRoot / "tests/fixtures/geometry_d9cf066.h5", other);
   const std::string msg = test::error_message(
       [&] { TextureTrainer::create(config({"geometry=" + other.string()}), options(config(), "c")); });
   EXPECT_NE(msg.find("trained on template"), std::string::npos) << msg;
