@@ -1,6 +1,8 @@
 // Config keys of the translator stages (spec §4.4-4.5, §5, §6.2, §10.10, §10.13-10.17; issue 12).
 #include "experiments/stages/translator_schema.h"
 
+#include "experiments/stages/epochs.h"
+
 #include "models/pix2pix/patch_discriminator.h"
 #include "models/pix2pix/unet.h"
 
@@ -31,10 +33,7 @@ Schema translator_schema(const std::string& stage) {
                                                      "many epochs")
             .at_least(1));
   s.add(KeySpec::number("schedule.gamma", 0.1, "StepLR's factor").above(0).at_most(1));
-  s.add(KeySpec::integer("train.epochs", 0,
-                         "epochs (> 0: train.steps becomes epochs x ceil(training examples / batch); 0: use "
-                         "train.steps)")
-            .at_least(0));
+  s.add(train_epochs_key());
   if (stage == "skin_tone") {
     s.add(KeySpec::float_list("alpha.range", std::vector<double>{0.25, 3.0},
                               "[lo, hi]: alpha is fed as a constant plane mapped linearly from [lo, hi] to [-1, 1]")

@@ -1,6 +1,8 @@
 // The translator trainer and the registration of the four translator stages (paper §3.3-3.4; spec §4-6; issue 12).
 #include "experiments/stages/translator_train.h"
 
+#include "experiments/stages/epochs.h"
+
 #include "experiments/stages/translator_schema.h"
 #include "framework/core/error.h"
 #include "framework/ops/arith.h"
@@ -17,7 +19,7 @@ namespace {
 
 uint64_t seed_of(const Config& cfg) { return static_cast<uint64_t>(cfg.get_int("run.seed")); }
 
-int64_t steps_per_epoch_of(const TranslatorData& d, int64_t batch) { return (d.num_examples + batch - 1) / batch; }
+int64_t steps_per_epoch_of(const TranslatorData& d, int64_t batch) { return steps_per_epoch(d.num_examples, batch); }
 
 // Each scale's outputs split along the batch: the first `n` samples, then the rest.
 std::pair<pix2pix::DiscriminatorOutputs, pix2pix::DiscriminatorOutputs> split_batch(

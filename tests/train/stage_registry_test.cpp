@@ -20,7 +20,7 @@ TEST(StageRegistry, EveryStageRegistersItselfWithHelpAndFactory) {
     EXPECT_TRUE(s->keys && s->register_components && s->create) << s->name;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"displacement", "geometry", "reflectance", "regression", "skin_tone",
-                                             "specular"}));
+                                             "specular", "texture"}));
 }
 
 TEST(StageRegistry, FillsAConfigTypeRegistry) {
@@ -34,14 +34,15 @@ TEST(StageRegistry, FillsAConfigTypeRegistry) {
   TypeRegistry all;
   train::StageRegistry::global().register_types(all);
   EXPECT_EQ(all.names("stage"), (std::vector<std::string>{"displacement", "geometry", "reflectance", "regression",
-                                                          "skin_tone", "specular"}));
-  EXPECT_EQ(all.names("model"), (std::vector<std::string>{"mlp", "part_vae", "unet"}));
+                                                          "skin_tone", "specular", "texture"}));
+  EXPECT_EQ(all.names("model"), (std::vector<std::string>{"mlp", "part_vae", "stylegan2", "unet"}));
   EXPECT_EQ(all.names("discriminator"), (std::vector<std::string>{"multiscale_patch"}));
 }
 
 TEST(StageRegistry, UnknownStageNamesTheRegisteredOnes) {
-  test::expect_error([] { train::StageRegistry::global().at("texture"); },
-                     {"stage 'texture'", "registered: displacement, geometry, reflectance, regression, skin_tone, specular"});
+  test::expect_error([] { train::StageRegistry::global().at("super_resolution"); },
+                     {"stage 'super_resolution'",
+                      "registered: displacement, geometry, reflectance, regression, skin_tone, specular, texture"});
 }
 
 TEST(StageRegistry, ANameRegisteredTwiceIsAnError) {
