@@ -17,6 +17,17 @@ if(HEADFORGE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (fuzz/, scripts/fuzz.sh): configure a separate build folder with clang, e.g.
+#   CXX=clang++ CC=clang cmake -S . -B build-fuzz -DHEADFORGE_FUZZ=ON && cmake --build build-fuzz --target fuzz_all
+option(HEADFORGE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; instruments everything they link)" OFF)
+if(HEADFORGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HEADFORGE_FUZZ needs clang (libFuzzer): configure with CXX=clang++ CC=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
@@ -45,3 +56,7 @@ add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)
+if(HEADFORGE_FUZZ)
+  add_subdirectory(fuzz)
+  add_custom_target(fuzz_all DEPENDS fuzz_config fuzz_manifest fuzz_mesh fuzz_checkpoint)
+endif()

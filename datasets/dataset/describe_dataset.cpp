@@ -28,6 +28,8 @@ nlohmann::ordered_json describe_dataset(const fs::path& file) {
   d["path"] = file.string();
   d["format"] = kDatasetFormat;
   d["version"] = f.attr_int("/", "version");
+  HF_CHECK(d["version"] >= 1 && d["version"] <= kDatasetVersion, file.string(), ": dataset format version ",
+           d["version"].get<int64_t>(), ", this build reads versions 1 to ", kDatasetVersion);
   d["synthetic"] = f.has_attr("/", "synthetic") && f.attr_int("/", "synthetic") != 0;
   d["source"] = f.has_attr("/", "source") ? f.attr_string("/", "source") : "";
   d["attribution"] = f.has_attr("/", "attribution") ? f.attr_string("/", "attribution") : "";

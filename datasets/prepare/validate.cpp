@@ -24,6 +24,9 @@ std::string subject_name(const SubjectRecord& s, size_t i) {
   return s.id.empty() ? "subjects[" + std::to_string(i) + "]" : "subject " + s.id;
 }
 
+// No head in cm, mm or m reaches this far from the origin; beyond it the alignment's sums lose every digit.
+constexpr float kMaxMeshCoordinate = 1e6f;
+
 bool is_float_type(const std::string& t) { return t == "half" || t == "float" || t == "double"; }
 
 // Checks one map file; records what it holds in `info`.
@@ -105,11 +108,28 @@ ScanSetCheck check_scan_set(const fs::path& dir) {
                 good = false;
               }
             }
-            int64_t bad = 0;
+            int64_t bad = 0, huge = 0;
+            float first_huge = 0;
             for (const auto& p : m.positions)
-              if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) ++bad;
+              for (float x : p) {
+                if (!std::isfinite(x)) {
+                  ++bad;
+                  break;
+                }
+                if (std::abs(x) > kMaxMeshCoordinate) {
+                  if (huge++ == 0) first_huge = x;
+                  break;
+                }
+              }
             if (bad) {
               out.push_back(who + ": mesh " + f.string() + ": " + std::to_string(bad) + " vertices have NaN or infinite coordinates");
+              good = false;
+            }
+            if (huge) {
+              std::ostringstream os;
+              os << who << ": mesh " << f.string() << ": " << huge << " vertices have coordinates beyond +-"
+                 << kMaxMeshCoordinate << " (mesh units), e.g. " << first_huge << "; expected a head of 10 to 100 cm";
+              out.push_back(os.str());
               good = false;
             }
             if (good) c.meshes[static_cast<size_t>(i)] = std::move(m);

@@ -63,6 +63,7 @@ fs::path store_map(const MapInput& m, const fs::path& root, const fs::path& fold
   const std::string ext = lower_ext(m.path);
   const bool colour = std::string(m.name) == "C";
   if (ext == ".png" || (!colour && ext == ".exr")) {
+    (void)io::read_image(m.path);  // copied as it is, but decoded first: a truncated file must not be imported
     const fs::path rel = folder / (std::string(m.name) + ext);
     fs::copy_file(m.path, root / rel);
     return rel;

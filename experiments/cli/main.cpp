@@ -4,6 +4,7 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "experiments/cli/verbs.h"
 #include "framework/core/error.h"
@@ -29,6 +30,19 @@ int main(int argc, char** argv) {
     hf::cli::register_encode(app);
     hf::cli::register_eval(app);
     hf::cli::register_pending(app);
+    // CLI11 would answer a mistyped verb with "A subcommand is required"; name the word and the verbs instead.
+    if (argc > 1 && argv[1][0] != '-') {
+      std::string verbs;
+      bool known = false;
+      for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        known = known || sub->check_name(argv[1]);
+        verbs += (verbs.empty() ? "" : ", ") + sub->get_name();
+      }
+      if (!known) {
+        std::cerr << "headforge: error: unknown verb '" << argv[1] << "' (expected one of: " << verbs << ")\n";
+        return 2;
+      }
+    }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "framework/core/error.h"
+#include "framework/core/unwritable.h"
 
 namespace hf::train {
 
@@ -159,10 +160,15 @@ void write_file_atomic(const fs::path& file, const std::string& text) {
   const fs::path tmp = dir / ("." + file.filename().string() + pid_suffix());
   {
     std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    HF_CHECK(os, "cannot write ", tmp.string());
     os << text;
     os.flush();
-    HF_CHECK(os, "cannot write ", tmp.string(), " (disk full?)");
+    if (!os) {
+      const std::string message = with_write_reason("cannot write " + file.string(), dir);
+      os.close();
+      std::error_code ignore;
+      fs::remove(tmp, ignore);
+      HF_FAIL(message);
+    }
   }
   std::error_code ec;
   fs::rename(tmp, file, ec);

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/error.h"
+#include "framework/core/unwritable.h"
 
 namespace hf::train {
 
@@ -99,12 +100,16 @@ void Trainer::open_run() {
     const fs::path p = fs::absolute(opt_.resume);
     if (p.parent_path().filename() == "checkpoints") resume_dir = p.parent_path().parent_path();
   }
+  const fs::path given = !resume_dir.empty() ? resume_dir : !opt_.out.empty() ? fs::path(opt_.out) : opt_.config_dir;
+  std::error_code ec;
+  const bool existed = !given.empty() && fs::exists(given, ec);
   const fs::path root = !resume_dir.empty()
                             ? resume_dir
                             : choose_run_dir(opt_.out, opt_.config_dir, opt_.stage, opt_.name, opt_.runs_root,
                                              opt_.resume == "auto");
+  // A numbered folder is fresh when choose_run_dir has just made it (empty); a given one when it did not exist.
+  fresh_dir_ = given.empty() ? fs::is_empty(root, ec) : !existed;
   dir_ = RunDir(root);
-  std::error_code ec;
   fs::create_directories(dir_.checkpoints(), ec);
   HF_CHECK(!ec, "train: cannot create the run directory ", dir_.checkpoints().string(), " (", ec.message(), ")");
   log_.open_file(dir_.log());
@@ -141,10 +146,12 @@ void Trainer::append_stats(const std::vector<std::pair<std::string, double>>& lo
   j["time_s"] = elapsed();
   j["timestamp"] = static_cast<int64_t>(std::time(nullptr));
   std::FILE* f = std::fopen(dir_.stats().c_str(), "a");
-  HF_CHECK(f, "train: cannot append to ", dir_.stats().string());
+  HF_CHECK(f, with_write_reason("train: cannot append to " + dir_.stats().string(), dir_.root()));
   const std::string s = j.dump() + "\n";
-  std::fwrite(s.data(), 1, s.size(), f);
-  std::fclose(f);
+  const bool written = std::fwrite(s.data(), 1, s.size(), f) == s.size();
+  if ((std::fclose(f) != 0) | !written)  // both run: the file is closed either way
+    HF_FAIL(with_write_reason("train: cannot append to " + dir_.stats().string(), dir_.root()), "; stopping (",
+            last_checkpoint_note(), ")");
 }
 
 void Trainer::check_loss(const std::string& name, const Tensor& loss) const {
@@ -243,7 +250,17 @@ void Trainer::end_tick(const Tick& tick, int64_t first_step) {
 
 RunOutcome Trainer::run() {
   open_run();
-  if (!resume_or_start()) return RunOutcome::already_finished;
+  try {
+    if (!resume_or_start()) return RunOutcome::already_finished;
+  } catch (...) {
+    // A bad --init or --resume file: nothing started, so nothing of this attempt stays behind.
+    if (fresh_dir_) {
+      log_.close_file();
+      std::error_code ec;
+      fs::remove_all(dir_.root(), ec);
+    }
+    throw;
+  }
   write_file_atomic(dir_.config(), "# headforge " + opt_.stage + " run\n# git revision: " + git_revision() + "\n" +
                                        opt_.config_yaml + (opt_.config_yaml.empty() || opt_.config_yaml.back() == '\n' ? "" : "\n"));
 

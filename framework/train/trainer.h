@@ -120,6 +120,7 @@ class Trainer {
   double elapsed_before_ = 0.0;  // training time of earlier sessions of this run
   std::chrono::steady_clock::time_point started_;
   int64_t last_checkpoint_step_ = -1;
+  bool fresh_dir_ = false;  // open_run made the run directory: a start that fails removes it again
   std::filesystem::path last_checkpoint_;
 };
 

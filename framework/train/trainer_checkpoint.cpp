@@ -23,8 +23,19 @@ std::vector<std::string> Trainer::optimizer_param_names(const Optimizer& opt) co
   return out;
 }
 
+namespace {
+
+// A checkpoint of another model family would load only if its tensor names happened to agree; refuse it by name.
+void check_model_type(const fs::path& file, const io::Checkpoint& ck, const std::string& expected) {
+  HF_CHECK(expected.empty() || ck.model_type == expected, "checkpoint ", file.string(), ": holds a '", ck.model_type,
+           "' model; this run's model is '", expected, "'");
+}
+
+}  // namespace
+
 bool Trainer::restore_from(const fs::path& file) {
   io::Checkpoint ck = io::load_checkpoint(file);
+  check_model_type(file, ck, opt_.model_type);
   io::restore_module(file, "model", ck.model, model());
   if (Module* ema = ema_model()) {
     HF_CHECK(!ck.ema.empty(), "checkpoint ", file.string(), ": holds no EMA weights, which this stage keeps");
@@ -52,6 +63,7 @@ bool Trainer::restore_from(const fs::path& file) {
 
 void Trainer::init_from(const fs::path& file) {
   io::Checkpoint ck = io::load_checkpoint(file);
+  check_model_type(file, ck, opt_.model_type);
   io::restore_module(file, "model (--init)", ck.model, model());
   if (Module* ema = ema_model()) {
     if (!ck.ema.empty())
@@ -83,8 +95,12 @@ io::Checkpoint Trainer::capture() {
 fs::path Trainer::write_checkpoint() {
   before_checkpoint();
   const fs::path file = dir_.checkpoint(step_);
-  io::save_checkpoint(file, capture());
-  dir_.update_latest(file);
+  try {
+    io::save_checkpoint(file, capture());
+    dir_.update_latest(file);
+  } catch (const Error& e) {
+    HF_FAIL(e.what(), "; stopping (", last_checkpoint_note(), ")");
+  }
   for (const auto& p : dir_.prune(opt_.keep_last)) log_.debug("removed " + p.string());
   last_checkpoint_ = file;
   last_checkpoint_step_ = step_;

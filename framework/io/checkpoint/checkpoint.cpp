@@ -329,7 +329,8 @@ ModuleState module_state(const Module& m) { return {m.named_parameters(), m.name
 void save_checkpoint(const fs::path& file, const Checkpoint& ck) {
   silence_hdf5();
   detail::replace_file_atomically(file, "checkpoint ", [&](const fs::path& tmp) {
-    File f{tmp, H5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose)};
+    // Messages name the checkpoint being written, not its hidden temp name.
+    File f{file, H5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose)};
     if (!f.file.ok()) HF_FAIL("checkpoint ", file.string(), ": cannot create ", tmp.string());
     write_file(f, ck);
     if (!f.file.close()) f.fail("cannot flush the file");

@@ -12,8 +12,11 @@
 namespace hf::io::detail {
 
 // HDF5 prints its own error stack on every failed call; ours names the file and object instead.
+// HDF5's exit handler closes files left open; one whose close failed (a full disk) would crash it, so there is none:
+// every file is closed by its H5Id, and a failed close has already been reported as an error.
 inline void silence_hdf5() {
   static const bool done = [] {
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;
   }();

@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <limits>
 
 #include "framework/core/error.h"
+#include "framework/core/unwritable.h"
 #include "framework/io/hdf5/h5_handle.h"
 
 namespace hf::io {
@@ -429,6 +431,8 @@ void replace_file_atomically(const fs::path& file, const std::string& label,
   std::error_code ec;
   fs::create_directories(dir, ec);
   HF_CHECK(!ec, label, file.string(), ": cannot create folder ", dir.string(), " (", ec.message(), ")");
+  HF_CHECK(::access(dir.c_str(), W_OK) == 0, label, file.string(), ": cannot write in folder '", dir.string(), "' (",
+           std::strerror(errno), ")");
   // A hidden temp name in the same folder: rename() is then atomic, and nothing picks up the partial file.
   std::string tmp_name = ".";  // built by appends: GCC 12 warns falsely (-Wrestrict) on "." + std::string
   tmp_name += file.filename().string();
@@ -437,6 +441,10 @@ void replace_file_atomically(const fs::path& file, const std::string& label,
   const fs::path tmp = dir / tmp_name;
   try {
     write_tmp(tmp);
+  } catch (const Error& e) {
+    const std::string message = with_write_reason(e.what(), dir);  // asked before the temp file frees its space
+    fs::remove(tmp, ec);
+    throw Error(message);
   } catch (...) {
     fs::remove(tmp, ec);
     throw;

@@ -1,6 +1,7 @@
 // Image I/O through OpenImageIO; the rules (layout, encodings, quantisation, atomic writes) are in image.h.
 #include "framework/io/image/image.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <OpenImageIO/filter.h>
@@ -12,10 +13,14 @@
 #include <atomic>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
 #include <system_error>
 #include <vector>
 
 #include "framework/core/error.h"
+#include "framework/core/unwritable.h"
 
 namespace hf::io {
 namespace fs = std::filesystem;
@@ -33,6 +38,48 @@ std::string one_line(std::string s) {
   while (!s.empty() && s.back() == ' ') s.pop_back();
   return s.empty() ? "no detail from OpenImageIO" : s;
 }
+
+// libpng's default error handler, which OIIO 2.4's PNG reader keeps, prints "libpng error: ..." on stderr before OIIO
+// hands us the same failure; while any decode runs, fd 2 points at /dev/null (our own message follows).
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::lock_guard<std::mutex> lock(mutex());
+    if (users()++ > 0) return;
+    std::cerr.flush();
+    std::fflush(stderr);
+    saved() = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved() >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::lock_guard<std::mutex> lock(mutex());
+    if (--users() > 0) return;
+    std::fflush(stderr);
+    if (saved() >= 0) {
+      ::dup2(saved(), 2);
+      ::close(saved());
+      saved() = -1;
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static int& users() {
+    static int n = 0;
+    return n;
+  }
+  static int& saved() {
+    static int fd = -1;
+    return fd;
+  }
+};
 
 bool is_alpha(int64_t c, int64_t channels) { return (channels == 2 && c == 1) || (channels == 4 && c == 3); }
 
@@ -63,12 +110,27 @@ std::unique_ptr<OIIO::ImageInput> open_input(const fs::path& path, const char* o
   HF_CHECK(fs::is_regular_file(path, ec), op, ": ", quoted(path), ": not a regular file");
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path.string(), &config);
+  std::unique_ptr<OIIO::ImageInput> in;
+  {
+    QuietStderr quiet;
+    in = OIIO::ImageInput::open(path.string(), &config);
+  }
   if (!in) HF_FAIL(op, ": ", quoted(path), ": cannot read it as an image (", one_line(OIIO::geterror()), ")");
   const OIIO::ImageSpec& s = in->spec();
   HF_CHECK(s.width > 0 && s.height > 0 && s.depth == 1 && s.nchannels > 0, op, ": ", quoted(path),
            ": expected a 2-D image, the file holds ", s.width, "x", s.height, "x", s.depth, " with ", s.nchannels,
            " channels");
+  // The header's size is checked before any pixel buffer exists: a forged header cannot make us allocate gigabytes.
+  HF_CHECK(s.width <= kMaxImageSide && s.height <= kMaxImageSide &&
+               int64_t{s.width} * s.height <= kMaxImagePixels && s.nchannels <= 4,
+           op, ": ", quoted(path), ": the file declares ", s.width, "x", s.height, " pixels with ", s.nchannels,
+           " channels; expected at most ", kMaxImageSide, " pixels a side, ", kMaxImagePixels,
+           " pixels in all and 1 to 4 channels");
+  const OIIO::TypeDesc f = s.format;
+  HF_CHECK(f == OIIO::TypeDesc::UINT8 || f == OIIO::TypeDesc::UINT16 || f == OIIO::TypeDesc::HALF ||
+               f == OIIO::TypeDesc::FLOAT,
+           op, ": ", quoted(path), ": stores ", type_name(f),
+           " samples; expected 8- or 16-bit unsigned integers, half or float");
   return in;
 }
 
@@ -142,8 +204,16 @@ Tensor read_image(const fs::path& path, const ImageReadOptions& opt) {
   std::vector<uint16_t> c16(u16 ? n : 0);
   void* buffer = u8 ? static_cast<void*>(c8.data()) : u16 ? static_cast<void*>(c16.data()) : hwc.data();
   const OIIO::TypeDesc type = u8 ? OIIO::TypeDesc::UINT8 : u16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::FLOAT;
-  if (!in->read_image(0, 0, 0, static_cast<int>(c), type, buffer))
+  bool decoded = false;
+  {
+    QuietStderr quiet;
+    decoded = in->read_image(0, 0, 0, static_cast<int>(c), type, buffer);
+  }
+  if (!decoded)
     HF_FAIL("read_image: ", quoted(path), ": cannot decode its pixels (", one_line(in->geterror()), ")");
+  // libjpeg and libtiff fill what a truncated file lacks and report it only as a message: that is a failure too.
+  if (const std::string late = in->geterror(); !late.empty())
+    HF_FAIL("read_image: ", quoted(path), ": the file is truncated or corrupt (", one_line(late), ")");
   in->close();
   if (u8) {
     // 256 codes: one table per channel kind instead of a pow per pixel (same values as transcode_colour).
@@ -222,8 +292,9 @@ void write_image(const fs::path& path, const Tensor& image, const ImageWriteOpti
 
   const fs::path tmp = temp_sibling(path);
   auto fail = [&](const auto&... what) {
+    const std::string message = with_write_reason(detail::concat("write_image: ", quoted(path), ": ", what...), folder);
     fs::remove(tmp, ec);
-    HF_FAIL("write_image: ", quoted(path), ": ", what...);
+    throw Error(message);
   };
   {
     auto out = OIIO::ImageOutput::create(tmp.string());

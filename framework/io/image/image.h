@@ -18,6 +18,9 @@
 // folder, renamed over the target when complete: a failed write never leaves a half-written image.
 // Resizing uses OIIO's filtered resize (ImageBufAlgo::resize: "lanczos3", "box", "gaussian", ...) and runs in linear
 // light: an sRGB-encoded tensor is decoded, resized and re-encoded.
+// Reading refuses, before allocating anything, a header declaring more than kMaxImageSide pixels a side, more than
+// kMaxImagePixels pixels, more than 4 channels or samples other than uint8/uint16/half/float; and it refuses a file
+// whose pixels do not decode whole (a truncated JPEG or TIFF that the libraries would pad with grey or black).
 // Every error is an hf::Error naming the file and what was expected.
 #pragma once
 #include <cstdint>
@@ -29,6 +32,10 @@
 namespace hf::io {
 
 enum class ColorEncoding { srgb, linear };
+
+// The largest image read_image / probe_image accept: 16384 a side and 2^28 pixels (16384², 4 GiB as float RGBA).
+inline constexpr int64_t kMaxImageSide = 16384;
+inline constexpr int64_t kMaxImagePixels = int64_t{1} << 28;
 
 // Stored sample type of a written file; automatic picks 8-bit for sRGB PNG/JPEG/TIFF, 16-bit for linear PNG/TIFF
 // (data maps), half for EXR.

@@ -20,6 +20,7 @@
 #include <unordered_map>
 
 #include "framework/core/error.h"
+#include "framework/core/unwritable.h"
 
 namespace hf::io {
 namespace fs = std::filesystem;
@@ -185,8 +186,10 @@ void write_atomically(const fs::path& path, const std::string& bytes, const char
     if (out) out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.close();
     if (!out) {
+      const std::string message =
+          with_write_reason(detail::concat(op, ": ", quoted(path), ": cannot write the temporary file ", quoted(tmp)), folder);
       fs::remove(tmp, ec);
-      HF_FAIL(op, ": ", quoted(path), ": cannot write the temporary file ", quoted(tmp));
+      HF_FAIL(message);
     }
   }
   fs::rename(tmp, path, ec);
@@ -247,6 +250,9 @@ TriMesh read_mesh(const fs::path& path) {
     // Which of OpenMesh's silent repairs happened, in the file's terms.
     const char* why = built_v > declared.vertices
                           ? "non-manifold faces, which OpenMesh adds on duplicated vertices"
+                      : built_v < declared.vertices
+                          ? "vertex lines OpenMesh could not parse: a coordinate that is not a finite number (nan, inf, "
+                            "text) or missing"
                       : built_f < declared.faces
                           ? "faces OpenMesh dropped: a non-manifold edge or vertex, a repeated or invalid vertex index"
                           : "element lines OpenMesh could not parse";
