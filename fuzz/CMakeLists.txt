@@ -9,7 +9,7 @@ endfunction()
 
 hf_fuzz_target(fuzz_config config_fuzz.cpp ${PROJECT_SOURCE_DIR}/experiments/stages/regression_schema.cpp)
 target_link_libraries(fuzz_config PRIVATE hf_framework)
-hf_fuzz_target(fuzz_manifest manifest_fuzz.cpp ${PROJECT_SOURCE_DIR}/tests/support/tiny_scan_set.cpp)
+hf_fuzz_target(fuzz_manifest manifest_fuzz.cpp)
 target_link_libraries(fuzz_manifest PRIVATE hf_datasets hf_framework)
 hf_fuzz_target(fuzz_mesh mesh_fuzz.cpp)
 target_link_libraries(fuzz_mesh PRIVATE hf_framework)

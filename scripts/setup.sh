@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages headforge needs (only those missing), then configures and builds into build/.
 # Idempotent: a second run installs nothing and rebuilds only what changed.
-#   bash scripts/setup.sh [--build-dir DIR] [--sanitize] [--no-build]
+#   bash scripts/setup.sh [--build-dir DIR] [--sanitize] [--test-subset] [--fuzz] [--no-build]
+# --test-subset builds only the sanitizer subset of the tests (HEADFORGE_TEST_SUBSET, what .ci/run runs under ASan);
+# --fuzz also installs clang and its libFuzzer and OpenMP runtimes (scripts/fuzz.sh builds the targets).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -9,11 +11,15 @@ build_dir="$root/build"
 build_type=Release
 sanitize=OFF
 do_build=1
+test_subset=OFF
+fuzz=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) build_dir="$2"; shift 2 ;;
     --sanitize) sanitize=ON; build_type=RelWithDebInfo; shift ;;
     --no-build) do_build=0; shift ;;
+    --test-subset) test_subset=ON; shift ;;
+    --fuzz) fuzz=1; shift ;;
     -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option $1" >&2; exit 1 ;;
   esac
@@ -37,6 +43,9 @@ packages=(
   libssl-dev           # SHA-256 of checkpoint parameters (libcrypto)
   fonts-dejavu-core    # the font figures' labels are drawn with (OIIO render_text)
 )
+if [ "$fuzz" = 1 ]; then
+  packages+=(clang libclang-rt-dev libomp-dev)  # scripts/fuzz.sh: libFuzzer and clang's OpenMP; never the default build
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -52,5 +61,10 @@ fi
 
 [ "$do_build" = 1 ] || exit 0
 jobs="$(nproc 2>/dev/null || echo 2)"
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DHEADFORGE_SANITIZE="$sanitize" >/dev/null
-cmake --build "$build_dir" -j "$jobs"
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DHEADFORGE_SANITIZE="$sanitize" \
+  -DHEADFORGE_TEST_SUBSET="$test_subset" >/dev/null
+if [ "$test_subset" = ON ]; then
+  cmake --build "$build_dir" -j "$jobs" --target headforge-tests  # and the headforge binary it runs; no benchmarks
+else
+  cmake --build "$build_dir" -j "$jobs"
+fi

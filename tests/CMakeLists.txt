@@ -1,6 +1,19 @@
 # One test binary (headforge-tests) holding every *_test.cpp; each GoogleTest case is a CTest test.
 include(GoogleTest)
 file(GLOB_RECURSE HF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# HEADFORGE_TEST_SUBSET: only the tests of parsing, I/O, checkpoints, the trainer and the engine, which .ci/run builds
+# and runs under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test.sh --sanitize-subset).
+option(HEADFORGE_TEST_SUBSET "Build only the sanitizer subset of the tests" OFF)
+if(HEADFORGE_TEST_SUBSET)
+  file(GLOB HF_TEST_SOURCES CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/autograd/*_test.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/train/*_test.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/optim/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/nn/*_test.cpp)
+  foreach(_t ops/elementwise ops/reduce ops/matmul ops/shape ops/conv datasets/scan_set cli/bad_inputs cli/resume
+          cli/train_cli)
+    list(APPEND HF_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${_t}_test.cpp)
+  endforeach()
+endif()
 file(GLOB HF_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(headforge-tests ${HF_TEST_SOURCES} ${HF_TEST_SUPPORT})
 target_link_libraries(headforge-tests PRIVATE hf_stages hf_framework GTest::gtest GTest::gtest_main)
@@ -14,5 +27,11 @@ target_include_directories(headforge-tests PRIVATE ${HDF5_INCLUDE_DIRS})
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/support/source_root.cpp PROPERTIES
                             COMPILE_DEFINITIONS HEADFORGE_SOURCE_ROOT="${HEADFORGE_SOURCE_ROOT}")
 set_target_properties(headforge-tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The fault-injection script's short run: 5 random SIGKILLs, 2 during checkpoint writes, a full disk and a read-only
+# folder (tmpfs mounts; skipped, saying so, where mounting is not allowed). The 100-kill run is the script's default.
+add_test(NAME faults.short COMMAND bash ${PROJECT_SOURCE_DIR}/tests/faults/run_faults.sh --kills 5 --write-kills 2
+         --build ${CMAKE_BINARY_DIR})
+set_tests_properties(faults.short PROPERTIES ENVIRONMENT
+                     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp" TIMEOUT 600)
 gtest_discover_tests(headforge-tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")

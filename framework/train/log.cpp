@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 
 #include "framework/core/error.h"
@@ -55,7 +57,7 @@ void Log::configure(LogLevel level, bool quiet) {
 void Log::open_file(const std::filesystem::path& file) {
   close_file();
   file_ = std::fopen(file.c_str(), "a");
-  HF_CHECK(file_, "log: cannot open ", file.string(), " for appending");
+  HF_CHECK(file_, "log: cannot open ", file.string(), " for appending (", std::strerror(errno), ")");
 }
 
 void Log::close_file() {

@@ -40,7 +40,7 @@ fail() { echo "FAIL $*"; failures=$((failures + 1)); }
 # What must match between two runs: the stored state of the final checkpoint (parameters' hash, counters, optimiser
 # counters and scalars, random streams, tensors' shapes), without the wall-clock fields.
 fingerprint() {
-  "$hf" info "$1" --json | sed -E 's/"(elapsed_s|time_s|git_revision)": *("[^"]*"|[-0-9.e+]+),?//g'
+  "$hf" info "$1" --json | sed -E 's/"(elapsed_s|time_s|git_revision|path)": *("[^"]*"|[-0-9.e+]+),?//g'
 }
 # The steps of stats.jsonl, one a line.
 stat_steps() { sed -E 's/.*"step":([0-9]+).*/\1/' "$1"; }
