@@ -46,7 +46,10 @@ fingerprint() {
 stat_steps() { sed -E 's/.*"step":([0-9]+).*/\1/' "$1"; }
 
 # Random sleep in [0, max_ms) milliseconds.
-sleep_ms() { sleep "$(printf '0.%03d' $((RANDOM % $1)))"; }
+sleep_ms() {
+  local ms=$(((RANDOM * 32768 + RANDOM) % $1))
+  sleep "$((ms / 1000)).$(printf '%03d' $((ms % 1000)))"
+}
 
 # ---- the reference: one uninterrupted run
 start=$(date +%s.%N)
@@ -54,9 +57,9 @@ start=$(date +%s.%N)
 duration_ms=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%d", (e - s) * 1000 }')
 reference="$(fingerprint "$work/straight/checkpoints/latest.h5")"
 echo "reference run: $duration_ms ms, $(grep -o '"params_sha256": *"[0-9a-f]*"' <<<"$reference")"
-[ "$duration_ms" -lt 999 ] || duration_ms=999
+[ "$duration_ms" -gt 0 ] || duration_ms=1
 
-# ---- N SIGKILLs at random moments, each followed by --resume auto
+# ---- N SIGKILLs at random moments (uniform over the uninterrupted run's length), each followed by --resume auto
 run="$work/killed"
 landed=0 finished_early=0 mid_write=0
 for ((i = 1; i <= kills; i++)); do

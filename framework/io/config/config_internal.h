@@ -29,17 +29,27 @@ inline bool is_list(KeyType t) {
 std::string dotted(const std::string& prefix, const std::string& key);
 std::vector<std::string> split_dotted(std::string_view key);
 
+struct MapEntry;
+
 // A YAML value that remembers where it came from.
 struct Value {
   enum class Kind { Null, Scalar, Seq, Map } kind = Kind::Null;
   std::string scalar;
-  std::vector<Value> items;                         // Seq
-  std::vector<std::pair<std::string, Value>> map;  // Map, in file order
+  std::vector<Value> items;    // Seq
+  std::vector<MapEntry> map;  // Map, in file order
   ConfigOrigin origin;
 
   Value* find(const std::string& key);
   const Value* find(const std::string& key) const;
   void set(const std::string& key, Value v);
+};
+
+// One key of a Map. Not a std::pair: a pair of an incomplete Value inside Value itself is rejected by clang's
+// libstdc++ checks (the fuzz build), while a vector of an incomplete struct is standard C++17.
+struct MapEntry {
+  MapEntry(std::string k, Value v) : first(std::move(k)), second(std::move(v)) {}
+  std::string first;
+  Value second;
 };
 
 const Value* find_path(const Value& root, const std::string& dotted_key);

@@ -17,17 +17,26 @@ void emit_scalar(YAML::Emitter& e, KeyType type, const std::string& s) {
   e << s;
 }
 
+struct DumpChild;
+
 struct DumpNode {
-  std::vector<std::pair<std::string, DumpNode>> children;
+  std::vector<DumpChild> children;  // not pairs: clang rejects a std::pair of the incomplete DumpNode here
   const KeySpec* spec = nullptr;
   const Checked* value = nullptr;
-  DumpNode& child(const std::string& k) {
-    for (auto& [name, node] : children)
-      if (name == k) return node;
-    children.emplace_back(k, DumpNode{});
-    return children.back().second;
-  }
+  DumpNode& child(const std::string& k);
 };
+
+struct DumpChild {
+  std::string first;
+  DumpNode second;
+};
+
+DumpNode& DumpNode::child(const std::string& k) {
+  for (auto& [name, node] : children)
+    if (name == k) return node;
+  children.push_back(DumpChild{k, DumpNode{}});
+  return children.back().second;
+}
 
 void emit(YAML::Emitter& e, const DumpNode& n) {
   if (n.spec) {
