@@ -401,7 +401,7 @@ std::vector<Case> corpus() {
                1, {"s1000/N.png", "100000x8"}});
   c.push_back({"ImageWrongBitDepth",
                [](Inputs& in) { in.noise_image("in/deep.tif", OIIO::TypeDesc::UINT32); return in.import_with("C", "in/deep.tif"); },
-               1, {"in/deep.tif", "uint", "8- or 16-bit"}});
+               1, {"in/deep.tif", "uint32", "8- or 16-bit"}});
   c.push_back({"ImageNotAnImage",
                [](Inputs& in) { in.write("in/text.png", "just text, no pixels\n"); return in.import_with("N", "in/text.png"); },
                1, {"in/text.png", "cannot read it as an image"}});

@@ -3,7 +3,7 @@
 # must end bit-identical to an uninterrupted run; kills during checkpoint writes must lose nothing; a full disk and a
 # read-only output folder must exit 1 naming the file or folder and the reason, with the previous checkpoint intact.
 #   bash tests/faults/run_faults.sh [--kills N] [--write-kills N] [--build DIR] [--keep]
-# Defaults: 100 random kills, 10 kills during checkpoint writes, build/. The disk cases mount small tmpfs folders and
+# Defaults: 100 random kills (that met a running process), 10 kills during checkpoint writes, build/. The disk cases mount small tmpfs folders and
 # need root (CAP_SYS_ADMIN); without it they are skipped, saying so. Prints one line per check and a summary;
 # exits 1 when a check fails. Only processes this script started are killed, by their pid.
 set -euo pipefail
@@ -62,7 +62,8 @@ echo "reference run: $duration_ms ms, $(grep -o '"params_sha256": *"[0-9a-f]*"' 
 # ---- N SIGKILLs at random moments (uniform over the uninterrupted run's length), each followed by --resume auto
 run="$work/killed"
 landed=0 finished_early=0 mid_write=0
-for ((i = 1; i <= kills; i++)); do
+# Until N kills have met a running process (a run that ends before its kill does not count), at most 3N tries.
+for ((i = 1; landed < kills && i <= 3 * kills; i++)); do
   "$hf" train "$config" --out "$run" --resume auto --quiet >/dev/null 2>"$work/err" &
   pid=$!
   sleep_ms "$duration_ms"

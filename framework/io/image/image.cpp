@@ -100,6 +100,7 @@ std::string type_name(OIIO::TypeDesc t) {
   if (t == OIIO::TypeDesc::UINT16) return "uint16";
   if (t == OIIO::TypeDesc::HALF) return "half";
   if (t == OIIO::TypeDesc::FLOAT) return "float";
+  if (t == OIIO::TypeDesc::UINT32) return "uint32";  // OIIO's own name for it is a bare "uint"
   return t.c_str();
 }
 
