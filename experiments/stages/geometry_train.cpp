@@ -63,7 +63,7 @@ std::unique_ptr<GeometryTrainer> GeometryTrainer::create(const Config& cfg, trai
 }
 
 GeometryTrainer::GeometryTrainer(const Config& cfg, train::TrainerOptions options, data::GeometryData d)
-    : Trainer(std::move(options)),
+    : DatasetTrainer(std::move(options), seed_of(cfg), static_cast<int64_t>(train_subjects(d).size())),
       data_(std::move(d)),
       train_(train_subjects(data_)),
       batch_(cfg.get_int("train.batch")),
@@ -73,10 +73,7 @@ GeometryTrainer::GeometryTrainer(const Config& cfg, train::TrainerOptions option
       kl_weight_(cfg.get_double("loss.kl_weight")),
       control0_(cfg.get_double("loss.control_weight")),
       control_growth_(cfg.get_double("loss.control_growth")),
-      control_range_(cfg.get_double("loss.control_range")),
-      init_(seed_of(cfg), 1),
-      sampler_(static_cast<int64_t>(train_.size()), seed_of(cfg), 11),
-      noise_(seed_of(cfg), 21) {
+      control_range_(cfg.get_double("loss.control_range")) {
   check_finite(data_);
   train_vertices_ = index_select(
       data_.vertices, 0, Tensor::from_vector<int64_t>(train_, {static_cast<int64_t>(train_.size())}));

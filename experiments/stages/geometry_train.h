@@ -10,8 +10,7 @@
 #include "datasets/dataset/head_dataset.h"
 #include "framework/io/config/config.h"
 #include "framework/optim/adam.h"
-#include "framework/train/sampler.h"
-#include "framework/train/trainer.h"
+#include "framework/train/dataset_trainer.h"
 #include "models/mesh_vae/geometry_generator.h"
 
 namespace hf::stages {
@@ -19,7 +18,7 @@ namespace hf::stages {
 // The resolved PartVaeConfig of a `model: {type: part_vae}` section.
 mesh_vae::PartVaeConfig part_vae_config(const Config& cfg);
 
-class GeometryTrainer : public train::Trainer {
+class GeometryTrainer : public train::DatasetTrainer {
  public:
   // Reads cfg's `data` file and builds the trainer; with train.epochs > 0 the run's steps become
   // epochs x steps_per_epoch.
@@ -37,12 +36,6 @@ class GeometryTrainer : public train::Trainer {
   Module& model() override { return *model_; }
   const Module& model() const override { return *model_; }
   std::vector<std::pair<std::string, Optimizer*>> optimizers() override { return {{"adam", adam_.get()}}; }
-  std::vector<std::pair<std::string, Generator*>> generators() override {
-    return {{"init", &init_}, {"data", &sampler_.generator()}, {"noise", &noise_}};
-  }
-  SavedState data_cursor() const override { return sampler_.state(); }
-  void restore_data_cursor(const SavedState& s) override { sampler_.load_state(s); }
-  int64_t epoch() const override { return sampler_.epoch(); }
   train::StepResult train_step() override;
   void before_checkpoint() override;
 
@@ -53,9 +46,6 @@ class GeometryTrainer : public train::Trainer {
   int64_t batch_, steps_per_epoch_;
   double lr0_, lr_decay_, kl_weight_, control0_, control_growth_, control_range_;
   std::vector<std::vector<int64_t>> part_vertices_;  // by the template's part labels
-  Generator init_;
-  train::EpochSampler sampler_;
-  Generator noise_;
   std::shared_ptr<mesh_vae::GeometryGenerator> model_;
   std::unique_ptr<Adam> adam_;
 };

@@ -89,7 +89,7 @@ std::unique_ptr<TextureTrainer> TextureTrainer::create(const Config& cfg, train:
 }
 
 TextureTrainer::TextureTrainer(const Config& cfg, train::TrainerOptions options, TextureData d)
-    : Trainer(std::move(options)),
+    : DatasetTrainer(std::move(options), seed_of(cfg), static_cast<int64_t>(d.train.size())),
       data_(std::move(d)),
       batch_(cfg.get_int("train.batch")),
       r1_gamma_(cfg.get_double("loss.r1_gamma")),
@@ -99,10 +99,7 @@ TextureTrainer::TextureTrainer(const Config& cfg, train::TrainerOptions options,
       ema_beta_(beta_from_half_life(batch_, cfg.get_double("ema.kimg") * 1000.0)),
       r1_interval_(cfg.get_int("loss.r1_interval")),
       pl_interval_(cfg.get_int("loss.pl_interval")),
-      pl_shrink_(cfg.get_int("loss.pl_batch_shrink")),
-      init_(seed_of(cfg), 1),
-      sampler_(static_cast<int64_t>(data_.train.size()), seed_of(cfg), 11),
-      noise_(seed_of(cfg), 21) {
+      pl_shrink_(cfg.get_int("loss.pl_batch_shrink")) {
   const stylegan2::StyleGan2Options opt = model_options(cfg);
   const int64_t group = std::min(opt.mbstd_group, batch_);
   HF_CHECK(batch_ % group == 0, "texture: train.batch ", batch_, " is not a multiple of model.mbstd_group ",

@@ -14,8 +14,7 @@
 #include "framework/io/config/config.h"
 #include "framework/optim/adam.h"
 #include "framework/optim/ema.h"
-#include "framework/train/sampler.h"
-#include "framework/train/trainer.h"
+#include "framework/train/dataset_trainer.h"
 #include "models/stylegan2/texture_checkpoint.h"
 
 namespace hf::stages {
@@ -33,7 +32,7 @@ struct TextureData {
 // the checkpoint and both template hashes when they differ.
 TextureData read_texture_data(const Config& cfg);
 
-class TextureTrainer : public train::Trainer {
+class TextureTrainer : public train::DatasetTrainer {
  public:
   static std::unique_ptr<TextureTrainer> create(const Config& cfg, train::TrainerOptions options);
   TextureTrainer(const Config& cfg, train::TrainerOptions options, TextureData data);
@@ -48,12 +47,6 @@ class TextureTrainer : public train::Trainer {
   const Module& model() const override { return *model_; }
   Module* ema_model() override { return ema_holder_.get(); }
   std::vector<std::pair<std::string, Optimizer*>> optimizers() override;
-  std::vector<std::pair<std::string, Generator*>> generators() override {
-    return {{"init", &init_}, {"data", &sampler_.generator()}, {"noise", &noise_}};
-  }
-  SavedState data_cursor() const override { return sampler_.state(); }
-  void restore_data_cursor(const SavedState& s) override { sampler_.load_state(s); }
-  int64_t epoch() const override { return sampler_.epoch(); }
   train::StepResult train_step() override;
   Tensor sample_grid() override;
 
@@ -69,9 +62,6 @@ class TextureTrainer : public train::Trainer {
   int64_t batch_;
   double r1_gamma_, pl_weight_, pl_decay_, style_mixing_, ema_beta_;
   int64_t r1_interval_, pl_interval_, pl_shrink_;
-  Generator init_;
-  train::EpochSampler sampler_;
-  Generator noise_;
   std::shared_ptr<stylegan2::TextureGan> model_;
   std::shared_ptr<stylegan2::TextureEma> ema_holder_;
   std::unique_ptr<EMA> ema_;

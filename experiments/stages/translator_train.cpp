@@ -63,7 +63,7 @@ std::unique_ptr<TranslatorTrainer> TranslatorTrainer::create(const std::string& 
 
 TranslatorTrainer::TranslatorTrainer(const Config& cfg, train::TrainerOptions options, TranslatorData d,
                                      std::shared_ptr<pix2pix::TranslatorModel> model)
-    : Trainer(std::move(options)),
+    : DatasetTrainer(std::move(options), seed_of(cfg), d.num_examples),
       data_(std::move(d)),
       batch_(cfg.get_int("train.batch")),
       steps_per_epoch_(steps_per_epoch_of(data_, batch_)),
@@ -71,9 +71,6 @@ TranslatorTrainer::TranslatorTrainer(const Config& cfg, train::TrainerOptions op
       l2_weight_(cfg.get_double("loss.l2_weight")),
       feat_weight_(cfg.get_double("loss.feat_weight")),
       gan_mode_(losses::parse_gan_mode(cfg.get_string("loss.gan_mode"))),
-      init_(seed_of(cfg), 1),
-      sampler_(data_.num_examples, seed_of(cfg), 11),
-      noise_(seed_of(cfg), 21),
       model_(std::move(model)) {
   HF_CHECK(data_.num_examples > 0, data_.task.stage, ": no training examples");
   const AdamOptions a = adam_options(cfg.section("optim"));

@@ -13,14 +13,13 @@
 #include "framework/io/config/config.h"
 #include "framework/optim/adam.h"
 #include "framework/optim/lr_scheduler.h"
-#include "framework/train/sampler.h"
-#include "framework/train/trainer.h"
+#include "framework/train/dataset_trainer.h"
 #include "losses/multiscale_gan.h"
 #include "models/pix2pix/translator_model.h"
 
 namespace hf::stages {
 
-class TranslatorTrainer : public train::Trainer {
+class TranslatorTrainer : public train::DatasetTrainer {
  public:
   // Reads cfg's `data` for `stage` and builds the U-Net translator; with train.epochs > 0 the run's steps become
   // epochs x steps_per_epoch.
@@ -42,12 +41,6 @@ class TranslatorTrainer : public train::Trainer {
   std::vector<std::pair<std::string, Optimizer*>> optimizers() override {
     return {{"G", adam_g_.get()}, {"D", adam_d_.get()}};
   }
-  std::vector<std::pair<std::string, Generator*>> generators() override {
-    return {{"init", &init_}, {"data", &sampler_.generator()}, {"noise", &noise_}};
-  }
-  SavedState data_cursor() const override { return sampler_.state(); }
-  void restore_data_cursor(const SavedState& s) override { sampler_.load_state(s); }
-  int64_t epoch() const override { return sampler_.epoch(); }
   train::StepResult train_step() override;
 
  private:
@@ -55,9 +48,6 @@ class TranslatorTrainer : public train::Trainer {
   int64_t batch_, steps_per_epoch_;
   double lr0_, l2_weight_, feat_weight_;
   losses::GanMode gan_mode_;
-  Generator init_;
-  train::EpochSampler sampler_;
-  Generator noise_;
   std::shared_ptr<pix2pix::TranslatorModel> model_;
   std::unique_ptr<Adam> adam_g_, adam_d_;
   std::unique_ptr<StepLR> schedule_g_, schedule_d_;  // after the optimisers they refer to
