@@ -1,6 +1,8 @@
 // The translators' figures (issue 12): G_A's dE2000 per alpha, G_C's response to an edit of H.
 #include "eval/translator_figures.h"
 
+#include <functional>
+
 #include <algorithm>
 #include <cmath>
 
@@ -89,6 +91,48 @@ SkinToneError skin_tone_error(const pix2pix::TranslatorModel& ga, const data::Ma
     if (k1 >= 0) pa.change_de = mean_of(change);
     out.alphas.push_back(pa);
   }
+  return out;
+}
+
+ToneSweep tone_sweep(const pix2pix::TranslatorModel& ga, const data::MapData& d, const std::vector<int64_t>& subjects,
+                     int64_t steps) {
+  HF_CHECK(ga.task().stage == "skin_tone", "tone sweep: the model is a '", ga.task().stage,
+           "' translator, expected skin_tone (G_A)");
+  HF_CHECK(!d.alphas.empty(), "tone sweep: ", d.file.string(), " has no /alphas (no C_alpha family)");
+  HF_CHECK(steps >= 1, "tone sweep: steps must be at least 1, got ", steps);
+  HF_CHECK(!subjects.empty(), "tone sweep: no subjects");
+  const Tensor& M = d.map("M");
+  const Tensor& Aa = d.map("A_alpha");
+  const Tensor skin = skin_of(d);
+  const int64_t R = d.res;
+  const double lo = *std::min_element(d.alphas.begin(), d.alphas.end());
+  const double hi = *std::max_element(d.alphas.begin(), d.alphas.end());
+  auto mean_lightness = [&](const std::function<Tensor(int64_t)>& map_of) {
+    double sum = 0;
+    for (int64_t s : subjects) sum += data::mean_lab_of_map(map_of(s), skin)[0];
+    return sum / static_cast<double>(subjects.size());
+  };
+  ToneSweep out;
+  for (int64_t i = 0; i <= steps; ++i) {
+    const double alpha = lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(steps);
+    out.points.push_back({alpha, mean_lightness([&](int64_t s) {
+                            const Tensor x = concat({slice(M, 0, s, s + 1), Tensor::full({1, 1, R, R}, alpha)}, 1);
+                            return select(ga.translate(x), 0, 0);
+                          })});
+  }
+  for (size_t k = 0; k < d.alphas.size(); ++k)
+    out.truth.push_back({d.alphas[k], mean_lightness([&](int64_t s) {
+                           return select(select(Aa, 0, s), 0, static_cast<int64_t>(k));
+                         })});
+  const double overall = out.points.back().lightness - out.points.front().lightness;
+  out.smallest_step = 1e300;
+  for (size_t i = 1; i < out.points.size(); ++i) {
+    const double step = out.points[i].lightness - out.points[i - 1].lightness;
+    if (step * overall < 0) ++out.reversals;
+    out.largest_step = std::max(out.largest_step, std::abs(step));
+    out.smallest_step = std::min(out.smallest_step, std::abs(step));
+  }
+  out.monotone = out.reversals == 0;
   return out;
 }
 

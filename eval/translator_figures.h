@@ -29,6 +29,25 @@ struct SkinToneError {
 SkinToneError skin_tone_error(const pix2pix::TranslatorModel& ga, const data::MapData& d,
                               const std::vector<int64_t>& subjects, const std::vector<double>& held_out);
 
+// The tone as alpha slides (the paper's skin-tone control must change it smoothly and monotonically): the mean L*
+// over the subjects' skin texels of G_A(M, alpha) at `steps` + 1 alphas evenly from the smallest to the largest of
+// /alphas, beside the ground truth's mean L* at the dataset's own alphas.
+struct ToneSweep {
+  struct Point {
+    double alpha = 0;
+    double lightness = 0;  // mean L* of G_A's output
+  };
+  std::vector<Point> points;
+  std::vector<Point> truth;  // the dataset's A_alpha at /alphas
+  bool monotone = false;     // every step of L* has the sign of the overall change (or is zero)
+  int64_t reversals = 0;     // steps against that sign
+  double largest_step = 0;   // the largest |change of L*| between neighbouring alphas
+  double smallest_step = 0;  // the smallest
+};
+
+ToneSweep tone_sweep(const pix2pix::TranslatorModel& ga, const data::MapData& d, const std::vector<int64_t>& subjects,
+                     int64_t steps);
+
 struct EditEffect {
   int64_t inside = 0, outside = 0;      // texels (skin mask) within `margin` of an edited H texel, and the rest
   double inside_mean = 0, inside_max = 0;

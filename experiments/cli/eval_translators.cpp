@@ -27,7 +27,7 @@ namespace {
 struct EvalTranslatorOptions {
   std::string model, data, split = "test", subject, erase = "beard", out;
   std::vector<double> held_out;
-  int64_t wrinkles = 3, margin = 2;
+  int64_t wrinkles = 3, margin = 2, sweep = 44;
   bool json = false;
 };
 
@@ -63,6 +63,23 @@ void eval_skin_tone(const EvalTranslatorOptions& o) {
     char line[160];
     std::snprintf(line, sizeof line, "  alpha %5.2f %-9s mean %6.3f  p95 %6.3f  (truth vs alpha 1: %6.3f)\n",
                   a.alpha, a.trained ? "trained" : "HELD OUT", a.mean_de, a.p95_de, a.change_de);
+    text << line;
+  }
+  if (o.sweep > 0) {
+    const eval::ToneSweep t = eval::tone_sweep(*g.model, d, subjects, o.sweep);
+    for (const auto& p : t.points) j["tone_sweep"].push_back({{"alpha", p.alpha}, {"lightness", p.lightness}});
+    for (const auto& p : t.truth) j["tone_truth"].push_back({{"alpha", p.alpha}, {"lightness", p.lightness}});
+    j["tone_monotone"] = t.monotone;
+    j["tone_reversals"] = t.reversals;
+    j["tone_largest_step"] = t.largest_step;
+    j["tone_smallest_step"] = t.smallest_step;
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "mean L* of A(M, alpha) from alpha %.2f to %.2f in %lld steps: %.2f -> %.2f, %s (%lld reversals), "
+                  "steps of L* %.3f to %.3f\n",
+                  t.points.front().alpha, t.points.back().alpha, static_cast<long long>(o.sweep),
+                  t.points.front().lightness, t.points.back().lightness, t.monotone ? "monotone" : "NOT monotone",
+                  static_cast<long long>(t.reversals), t.smallest_step, t.largest_step);
     text << line;
   }
   std::cout << (o.json ? j.dump() + "\n" : text.str());
@@ -126,6 +143,10 @@ void register_eval_translators(CLI::App* eval) {
       ->check(CLI::IsMember({"test", "train", "all"}))
       ->capture_default_str();
   s->add_option("--held-out", st->held_out, "The alphas left out of training (marked in the output)")->delimiter(',');
+  s->add_option("--sweep", st->sweep, "Steps of the tone sweep: mean L* of A(M, alpha) on this many even steps "
+                                      "between the smallest and largest alpha (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   s->add_flag("--json", st->json, "One JSON object on stdout");
   s->callback([st] { eval_skin_tone(*st); });
 

@@ -488,8 +488,11 @@ TEST_P(BadInputs, ExitsWithOneMessageNamingTheFileAndLeavesNothing) {
   std::istringstream lines(r.err);
   std::string line;
   std::getline(lines, line);
-  while (std::getline(lines, line))
-    if (c.code == 1) EXPECT_TRUE(line.rfind("  ", 0) == 0) << "stray line on stderr: " << line << "\n" << r.err;
+  while (std::getline(lines, line)) {
+    if (c.code == 1) {
+      EXPECT_TRUE(line.rfind("  ", 0) == 0) << "stray line on stderr: " << line << "\n" << r.err;
+    }
+  }
   EXPECT_EQ(r.err.find("headforge: error:", 1), std::string::npos) << r.err;
   // HF_BAD_INPUTS_LOG=FILE collects every case's message (docs/reliability.md lists them).
   if (const char* log = std::getenv("HF_BAD_INPUTS_LOG"))
@@ -500,7 +503,9 @@ TEST_P(BadInputs, ExitsWithOneMessageNamingTheFileAndLeavesNothing) {
   for (const auto& [file, bytes] : after) {
     auto it = before.find(file);
     EXPECT_TRUE(it != before.end()) << "left behind: " << file;
-    if (it != before.end()) EXPECT_TRUE(it->second == bytes) << "changed: " << file;
+    if (it != before.end()) {
+      EXPECT_TRUE(it->second == bytes) << "changed: " << file;
+    }
   }
   for (const auto& [file, bytes] : before) EXPECT_TRUE(after.count(file)) << "removed: " << file;
 }

@@ -119,7 +119,9 @@ TEST_F(MapsCliTest, SobelAndIcaGiveWhatPrepareComputes) {
   test::expect_near(h, want.to_double_vector(), 1.0 / 65535);
   for (int64_t r = 0; r < 16; ++r)
     for (int64_t c = 0; c < 20; ++c)
-      if (c < 9 || c > 10) EXPECT_EQ(h[static_cast<size_t>(r * 20 + c)], 0.0) << r << ", " << c;
+      if (c < 9 || c > 10) {
+        EXPECT_EQ(h[static_cast<size_t>(r * 20 + c)], 0.0) << r << ", " << c;
+      }
   // ICA: a two-pigment albedo; the tool's M is the function's on the same linear colours.
   Tensor alb = Tensor::empty({3, 12, 12});
   float* a = alb.data<float>();

@@ -7,7 +7,10 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "datasets/dataset/map_data.h"
 #include "datasets/prepare/prepare.h"
+#include "datasets/skin/colour.h"
+#include "eval/translator_figures.h"
 #include "experiments/stages/stages.h"
 #include "experiments/stages/translator_schema.h"
 #include "experiments/stages/translator_train.h"
@@ -216,6 +219,48 @@ TEST_F(TranslatorStageTest, LoadedTranslatorIsDeterministicAndMatchesTheTrainedO
   t->translator().eval();
   EXPECT_EQ(t->translator().translate(x).to_double_vector(), a);
   for (double v : a) ASSERT_TRUE(v >= 0 && v <= 1);  // C decoded from tanh's range
+}
+
+// eval skin-tone's figures on a briefly trained G_A: the tone sweep's points span /alphas, its verdict follows its
+// own points, the truth is the dataset's mean L*; the error marks the held-out alpha (issue 12).
+TEST_F(TranslatorStageTest, SkinToneFiguresFollowTheirPoints) {
+  auto t = trainer("skin_tone", config("skin_tone"), "figs");
+  t->run();
+  const pix2pix::LoadedTranslator ga = pix2pix::load_translator(t->run_dir().checkpoint(2));
+  const data::MapData d = data::read_map_data(shared_ / "data.h5", 32, {"M", "A_alpha"});
+  const std::vector<int64_t> subjects{0, 1};
+  const eval::ToneSweep sw = eval::tone_sweep(*ga.model, d, subjects, 6);
+  ASSERT_EQ(sw.points.size(), 7u);
+  EXPECT_DOUBLE_EQ(sw.points.front().alpha, 0.5);
+  EXPECT_DOUBLE_EQ(sw.points.back().alpha, 2.0);
+  int64_t reversals = 0;
+  const double overall = sw.points.back().lightness - sw.points.front().lightness;
+  double largest = 0;
+  for (size_t i = 1; i < sw.points.size(); ++i) {
+    const double step = sw.points[i].lightness - sw.points[i - 1].lightness;
+    reversals += step * overall < 0;
+    largest = std::max(largest, std::abs(step));
+  }
+  EXPECT_EQ(sw.reversals, reversals);
+  EXPECT_EQ(sw.monotone, reversals == 0);
+  EXPECT_DOUBLE_EQ(sw.largest_step, largest);
+  ASSERT_EQ(sw.truth.size(), 2u);
+  const Tensor& skin = d.masks.at("skin");
+  for (size_t k = 0; k < 2; ++k) {
+    double want = 0;
+    for (int64_t s : subjects)
+      want += data::mean_lab_of_map(select(select(d.map("A_alpha"), 0, s), 0, static_cast<int64_t>(k)), skin)[0] / 2;
+    EXPECT_NEAR(sw.truth[k].lightness, want, 1e-9);
+  }
+  // More alpha gives a darker truth here (the tiny set's C_alpha family darkens with alpha).
+  EXPECT_LT(sw.truth[1].lightness, sw.truth[0].lightness);
+  const eval::SkinToneError e = eval::skin_tone_error(*ga.model, d, subjects, {2.0});
+  ASSERT_EQ(e.alphas.size(), 2u);
+  EXPECT_TRUE(e.alphas[0].trained);
+  EXPECT_FALSE(e.alphas[1].trained);
+  EXPECT_EQ(e.alphas[0].change_de, -1);  // no alpha 1 in {0.5, 2}
+  for (const auto& a : e.alphas) EXPECT_GT(a.mean_de, 0);
+  test::expect_error([&] { eval::tone_sweep(*ga.model, d, subjects, 0); }, {"steps must be at least 1"});
 }
 
 }  // namespace
