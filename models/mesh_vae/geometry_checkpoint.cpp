@@ -40,9 +40,7 @@ Tensor int_array_tensor(const std::vector<std::array<int32_t, 3>>& v) {
 }
 
 const Tensor& stored(const std::filesystem::path& file, const NamedTensors& buffers, const std::string& name) {
-  for (const auto& [n, t] : buffers)
-    if (n == name) return t;
-  HF_FAIL("checkpoint ", file.string(), ": no buffer '", name, "' (not a complete part_vae checkpoint)");
+  return io::recorded_buffer(file, buffers, name, "part_vae");
 }
 
 std::vector<int64_t> stored_ints(const std::filesystem::path& f, const NamedTensors& b, const std::string& n) {

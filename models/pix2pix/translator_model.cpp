@@ -1,6 +1,7 @@
 // The translator module and its checkpoint layout (paper §3.3-3.4; spec §4-6).
 #include "models/pix2pix/translator_model.h"
 
+#include "framework/io/checkpoint/record_tensors.h"
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
 #include "framework/core/strings.h"
@@ -92,9 +93,7 @@ Tensor TranslatorModel::translate(const Tensor& inputs) const {
 namespace {
 
 const Tensor& stored(const std::filesystem::path& file, const NamedTensors& buffers, const std::string& name) {
-  for (const auto& [n, t] : buffers)
-    if (n == name) return t;
-  HF_FAIL("checkpoint ", file.string(), ": no buffer '", name, "' (not a complete translator checkpoint)");
+  return io::recorded_buffer(file, buffers, name, "translator");
 }
 
 }  // namespace

@@ -25,10 +25,7 @@ DiscriminatorOptions d_options(const StyleGan2Options& o, int64_t res, int64_t c
 }
 
 const Tensor& stored(const std::filesystem::path& file, const NamedTensors& buffers, const std::string& name) {
-  for (const auto& [n, t] : buffers)
-    if (n == name) return t;
-  throw Error("checkpoint " + file.string() + ": buffer '" + name +
-              "' is missing (not a checkpoint of stage texture, or a damaged one)");
+  return io::recorded_buffer(file, buffers, name, "texture");
 }
 
 }  // namespace
