@@ -6,6 +6,7 @@
 #include "framework/core/error.h"
 #include "framework/core/strings.h"
 #include "framework/ops/arith.h"
+#include "framework/ops/resample.h"
 #include "framework/ops/shape.h"
 
 namespace hf::pix2pix {
@@ -87,7 +88,15 @@ std::shared_ptr<TranslatorModel> TranslatorModel::unet(const TranslatorTask& tas
 Tensor TranslatorModel::translate(const Tensor& inputs) const {
   NoGradGuard ng;
   HF_CHECK(!g_->is_training(), "translator: translate() needs G in eval mode");
-  return task_.decode_target(g_->forward(task_.encode_input(inputs), nullptr));
+  return task_.decode_target(g_->forward(task_.encode_input(at_trained_resolution(inputs)), nullptr));
+}
+
+Tensor TranslatorModel::at_trained_resolution(const Tensor& inputs) const {
+  HF_CHECK(inputs.dim() == 4, "translator: inputs ", inputs.describe(), " should be [N, C, H, W]");
+  const int64_t h = inputs.size(2), w = inputs.size(3), side = std::max(h, w);
+  if (task_.res <= 0 || side >= task_.res) return inputs;
+  // The paper's G_C: trained at 2x G's resolution, its inputs from G are upsampled (bilinear) to it (§3.3).
+  return resize_bilinear(inputs, h * task_.res / side, w * task_.res / side);
 }
 
 namespace {

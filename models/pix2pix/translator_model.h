@@ -60,8 +60,13 @@ class TranslatorModel : public Module {
   ImageTranslator& G() const { return *g_; }
   MultiscaleDiscriminator& D() const { return *d_; }
   const TranslatorTask& task() const { return task_; }
-  // Map values in (the task's inputs, concatenated) -> map values out, G in eval mode, no graph.
+  // Map values in (the task's inputs, concatenated) -> map values out, G in eval mode, no graph. Inputs smaller
+  // than the trained resolution are first brought to it by at_trained_resolution, so the output is at least that.
   Tensor translate(const Tensor& inputs) const;
+  // Inputs [N, C, H, W] whose larger side is below task().res resized bilinearly (align_corners false) so that it
+  // equals res, the aspect kept (the paper's G_C: G's 256^2 maps upsampled to its 512^2); others unchanged (a
+  // fully convolutional G runs at any larger size).
+  Tensor at_trained_resolution(const Tensor& inputs) const;
 
  private:
   TranslatorTask task_;

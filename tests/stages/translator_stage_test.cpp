@@ -221,6 +221,26 @@ TEST_F(TranslatorStageTest, LoadedTranslatorIsDeterministicAndMatchesTheTrainedO
   for (double v : a) ASSERT_TRUE(v >= 0 && v <= 1);  // C decoded from tanh's range
 }
 
+// The paper's G_C runs at 2x G's resolution: maps smaller than the trained one are upsampled bilinearly to it
+// before the network (issue 12), larger ones are run as they are.
+TEST_F(TranslatorStageTest, SmallerInputsAreUpsampledToTheTrainedResolution) {
+  auto t = trainer("reflectance", config("reflectance"), "upsample");
+  t->run();
+  const pix2pix::LoadedTranslator lt = pix2pix::load_translator(t->run_dir().checkpoint(2));
+  const pix2pix::TranslatorModel& gc = *lt.model;
+  ASSERT_EQ(gc.task().res, 32);
+  Generator crops(1);
+  const Tensor x32 = t->data().batch({0}, crops).input * 0.5 + 0.5;  // [1, 4, 32, 32] map values
+  const Tensor x16 = resize_bilinear(x32, 16, 16);
+  const Tensor y16 = gc.translate(x16);
+  EXPECT_EQ(y16.shape(), (Shape{1, 3, 32, 32}));
+  EXPECT_EQ(y16.to_double_vector(), gc.translate(resize_bilinear(x16, 32, 32)).to_double_vector());
+  EXPECT_EQ(gc.at_trained_resolution(resize_bilinear(x32, 16, 8)).shape(), (Shape{1, 4, 32, 16}));
+  // At or above the trained resolution nothing is resampled.
+  EXPECT_EQ(gc.at_trained_resolution(x32).to_double_vector(), x32.to_double_vector());
+  EXPECT_EQ(gc.translate(resize_bilinear(x32, 64, 64)).shape(), (Shape{1, 3, 64, 64}));
+}
+
 // eval skin-tone's figures on a briefly trained G_A: the tone sweep's points span /alphas, its verdict follows its
 // own points, the truth is the dataset's mean L*; the error marks the held-out alpha (issue 12).
 TEST_F(TranslatorStageTest, SkinToneFiguresFollowTheirPoints) {
