@@ -25,7 +25,7 @@ std::vector<Tensor> logits(const pix2pix::DiscriminatorOutputs& o) {
   return l;
 }
 
-void BM_Pix2pixStep(benchmark::State& st) {
+void Pix2PixStep(benchmark::State& st) {
   Generator gen(0);
   pix2pix::UnetGenerator G(4, 3, {.depth = 6, .ngf = 32, .norm = "batch", .dropout = true}, gen);
   pix2pix::MultiscaleDiscriminator D(7, {.num_D = 2, .n_layers = 4, .ndf = 32, .norm = "instance"}, gen);
@@ -55,7 +55,7 @@ void BM_Pix2pixStep(benchmark::State& st) {
     benchmark::DoNotOptimize(loss_d.item());
   }
 }
-BENCHMARK(BM_Pix2pixStep)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+BENCHMARK(Pix2PixStep)->Unit(benchmark::kMillisecond)->MinTime(5.0)->UseRealTime();
 
 }  // namespace
 }  // namespace hf

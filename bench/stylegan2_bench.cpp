@@ -6,7 +6,7 @@
 // as stylegan2-ada. G step = G forward + D forward + gradients of G + Adam; D step = G forward (no grad) + D on fake
 // and real + gradients of D + Adam; R1 step = D on reals + double backward of ||grad_x D||^2 + Adam; D-real step =
 // the same without the penalty (the ratio's denominator, as in the script). Run with
-//   build/headforge-bench --benchmark_filter=StyleGan2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//   build/headforge-bench --benchmark_filter=StyleGAN2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -78,7 +78,7 @@ Setup& setup() {
   return s;
 }
 
-void BM_StyleGan2GDStep(benchmark::State& st) {
+void StyleGAN2Step(benchmark::State& st) {
   Setup& s = setup();
   s.g_step();
   s.d_step();
@@ -89,21 +89,21 @@ void BM_StyleGan2GDStep(benchmark::State& st) {
   st.counters["images/s"] = benchmark::Counter(8.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_StyleGan2R1Step(benchmark::State& st) {
+void StyleGAN2R1Step(benchmark::State& st) {
   Setup& s = setup();
   s.r1_step();
   for (auto _ : st) s.r1_step();
 }
 
-void BM_StyleGan2DRealStep(benchmark::State& st) {
+void StyleGAN2DRealStep(benchmark::State& st) {
   Setup& s = setup();
   s.d_real_step();
   for (auto _ : st) s.d_real_step();
 }
 
-BENCHMARK(BM_StyleGan2GDStep)->Unit(benchmark::kMillisecond)->Iterations(4)->UseRealTime();
-BENCHMARK(BM_StyleGan2R1Step)->Unit(benchmark::kMillisecond)->Iterations(4)->UseRealTime();
-BENCHMARK(BM_StyleGan2DRealStep)->Unit(benchmark::kMillisecond)->Iterations(4)->UseRealTime();
+BENCHMARK(StyleGAN2Step)->Unit(benchmark::kMillisecond)->Iterations(4)->UseRealTime();
+BENCHMARK(StyleGAN2R1Step)->Unit(benchmark::kMillisecond)->Iterations(4)->UseRealTime();
+BENCHMARK(StyleGAN2DRealStep)->Unit(benchmark::kMillisecond)->Iterations(4)->UseRealTime();
 
 }  // namespace
 }  // namespace hf
