@@ -1,6 +1,6 @@
 #include "datasets/template/head_template.h"
 
-#include <openssl/evp.h>
+#include "framework/core/sha256.h"
 
 #include <algorithm>
 #include <cmath>
@@ -55,40 +55,26 @@ bool HeadTemplate::landmark_position(const std::string& want, std::array<float, 
 
 namespace {
 
-class Sha256 {
+// The template's digest: vectors added with their lengths, so concatenations of different splits differ.
+class VectorHash {
  public:
-  Sha256() : ctx_(EVP_MD_CTX_new()) { EVP_DigestInit_ex(ctx_, EVP_sha256(), nullptr); }
-  ~Sha256() { EVP_MD_CTX_free(ctx_); }
-  Sha256(const Sha256&) = delete;
-  Sha256& operator=(const Sha256&) = delete;
-  void add(const void* p, size_t n) { EVP_DigestUpdate(ctx_, p, n); }
   template <typename T>
   void add_vector(const std::vector<T>& v) {
     const uint64_t n = v.size();
-    add(&n, sizeof n);  // the length, so concatenations of different splits differ
-    if (n) add(v.data(), n * sizeof(T));
+    h_.add(&n, sizeof n);
+    if (n) h_.add(v.data(), n * sizeof(T));
   }
-  std::string hex() {
-    unsigned char md[EVP_MAX_MD_SIZE];
-    unsigned int len = 0;
-    EVP_DigestFinal_ex(ctx_, md, &len);
-    std::string out;
-    char buf[3];
-    for (unsigned int i = 0; i < len; ++i) {
-      std::snprintf(buf, sizeof buf, "%02x", md[i]);
-      out += buf;
-    }
-    return out;
-  }
+  void add(const void* p, size_t n) { h_.add(p, n); }
+  std::string hex() { return h_.hex(); }
 
  private:
-  EVP_MD_CTX* ctx_;
+  Sha256 h_;
 };
 
 }  // namespace
 
 std::string template_hash(const HeadTemplate& t) {
-  Sha256 h;
+  VectorHash h;
   const uint64_t v = static_cast<uint64_t>(t.mesh.num_vertices());
   h.add(&v, sizeof v);
   h.add_vector(t.mesh.faces);

@@ -8,6 +8,9 @@
 // --texture CKPT [--texture-truncation psi] also writes DIR/maps/melanin_M.exr and DIR/maps/detail_H.png from the
 // texture generator G_ema (paper §3.2) for the head's own z_g and a z_t drawn next from the head's stream (with --from:
 // the stored z_t, or one from stream (seed, 0) when the file has none), recorded in latent.yaml.
+// --pipeline PIPE (in place of --geometry) takes F and G from a trained pipeline and derives every other map through
+// its translators (paper Fig. 2: A = G_A(M, alpha), C = G_C(A, H), S, displacement, N), writing the head folder of
+// models/pipeline/head_folder.h (maps/, head.yaml, preview.png textured with C).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -22,6 +25,8 @@
 #include "framework/ops/shape.h"
 #include "models/mesh_vae/geometry_generator.h"
 #include "models/mesh_vae/latent_file.h"
+#include "models/pipeline/head_folder.h"
+#include "models/pipeline/head_pipeline.h"
 #include "models/stylegan2/texture_checkpoint.h"
 #include "models/stylegan2/texture_maps.h"
 #include "render/head_preview.h"
@@ -42,6 +47,9 @@ struct GenerateOptions {
   bool preview = false;
   std::string texture;
   double texture_truncation = 1.0;
+  std::string pipeline;
+  double alpha = 1.0;
+  int64_t texture_res = 0;
 };
 
 // The texture model of --texture and the z_t of the head being written.
@@ -49,7 +57,33 @@ struct HeadTexture {
   stylegan2::LoadedTexture* model = nullptr;  // null without --texture
   double psi = 1.0;
   std::vector<float> z_t;
+  const pipeline::HeadPipeline* pipeline = nullptr;  // --pipeline: every map and head.yaml
+  double alpha = 1.0;
+  int64_t texture_res = 0;
 };
+
+// --pipeline: the maps after M and H, head.yaml and the textured preview.
+void write_pipeline_maps(const fs::path& dir, const io::TriMesh& head, const stylegan2::TextureMaps& maps,
+                         const mesh_vae::LatentFile& latent, const HeadTexture& texture) {
+  const pipeline::HeadPipeline& p = *texture.pipeline;
+  pipeline::HeadMaps m;
+  m.melanin_M = contiguous(select(maps.melanin_map, 0, 0));
+  m.detail_H = contiguous(select(maps.detail_map, 0, 0));
+  m.derived = p.derive(m.melanin_M, m.detail_H, texture.alpha, texture.texture_res);
+  pipeline::write_head_maps(dir, m);
+  pipeline::HeadRecord r;
+  r.source = latent.source;
+  r.classes = latent.classes;
+  r.seed = latent.seed;
+  r.stream = latent.stream;
+  r.skin_tone_alpha = texture.alpha;
+  r.texture_res = texture.texture_res;
+  r.pipeline = fs::absolute(p.path()).lexically_normal().string();
+  r.pipeline_sha256 = pipeline::pipeline_sha256(p.path());
+  r.maps = pipeline::head_map_files();
+  pipeline::write_head_record(dir, r);
+  render::write_head_preview(dir / "preview.png", head, 256, &m.derived.reflectance_C);
+}
 
 mesh_vae::ClassRequest parse_classes(const std::vector<std::string>& flags) {
   mesh_vae::ClassRequest out;
@@ -65,7 +99,7 @@ void write_head(const mesh_vae::GeometryGenerator& g, const fs::path& dir, const
   const Tensor v = g.decode_vertices(Tensor::from_vector<float>(z, {1, g.latent_dim()}));
   const io::TriMesh head = mesh_vae::template_mesh_with(g.head_template(), reshape(v, {v.size(1), 3}));
   io::write_obj(dir / "mesh.obj", head);
-  if (preview) render::write_head_preview(dir / "preview.png", head);
+  if (preview && !texture.pipeline) render::write_head_preview(dir / "preview.png", head);
   latent.checkpoint = fs::absolute(g.checkpoint()).lexically_normal().string();
   latent.params_sha256 = g.params_sha256();
   latent.template_hash = g.template_hash();
@@ -76,7 +110,10 @@ void write_head(const mesh_vae::GeometryGenerator& g, const fs::path& dir, const
     const stylegan2::TextureMaps maps =
         stylegan2::generate_texture_maps(*t.G, Tensor::from_vector<float>(texture.z_t, {1, zt}),
                                          Tensor::from_vector<float>(z, {1, g.latent_dim()}), texture.psi);
-    stylegan2::write_texture_maps(dir, maps);
+    if (texture.pipeline)
+      write_pipeline_maps(dir, head, maps, latent, texture);
+    else
+      stylegan2::write_texture_maps(dir, maps);
     latent.texture_checkpoint = fs::absolute(t.checkpoint).lexically_normal().string();
     latent.texture_params_sha256 = t.params_sha256;
     latent.texture_truncation = texture.psi;
@@ -92,7 +129,7 @@ void generate_from(const GenerateOptions& o, const mesh_vae::GeometryGenerator& 
                    HeadTexture texture) {
   const mesh_vae::LatentFile in = mesh_vae::read_latent_file(o.from);
   HF_CHECK(in.template_hash == g.template_hash(), "--from '", o.from, "': the latent belongs to template ", in.template_hash,
-           ", the checkpoint '", o.geometry, "' to template ", g.template_hash());
+           ", the checkpoint '", g.checkpoint().string(), "' to template ", g.template_hash());
   if (in.params_sha256 != g.params_sha256())
     warn("--from '" + o.from + "' was made with another geometry model (parameters " + in.params_sha256 + ", not " +
          g.params_sha256() + "); its blocks may mean something else here");
@@ -147,10 +184,22 @@ void run_generate(const GenerateOptions& o) {
   if (!o.resample_part.empty()) mesh_vae::part_index(o.resample_part);  // an unknown part fails before loading
   const mesh_vae::ClassRequest asked = parse_classes(o.classes);
   HF_CHECK(o.texture_truncation >= 0.0, "--texture-truncation ", o.texture_truncation, ": expected a value >= 0");
-  const auto generator = mesh_vae::GeometryGenerator::open(o.geometry);
-  const mesh_vae::GeometryGenerator& g = *generator;
-  std::optional<stylegan2::LoadedTexture> tex;
+  HF_CHECK(o.alpha > 0.0, "--alpha ", o.alpha, ": expected a skin-tone scalar > 0");
   HeadTexture texture;
+  std::unique_ptr<pipeline::HeadPipeline> pipe;
+  std::unique_ptr<mesh_vae::GeometryGenerator> generator;
+  if (!o.pipeline.empty()) {
+    pipe = pipeline::HeadPipeline::open(o.pipeline);
+    texture.pipeline = pipe.get();
+    texture.model = &pipe->texture();
+    texture.psi = o.texture_truncation;
+    texture.alpha = o.alpha;
+    texture.texture_res = o.texture_res > 0 ? o.texture_res : pipe->output_resolutions().back();
+  } else {
+    generator = mesh_vae::GeometryGenerator::open(o.geometry);
+  }
+  const mesh_vae::GeometryGenerator& g = pipe ? pipe->geometry() : *generator;
+  std::optional<stylegan2::LoadedTexture> tex;
   if (!o.texture.empty()) {
     tex = stylegan2::load_texture_generator(o.texture);
     HF_CHECK(tex->z_g_dim == 0 || tex->z_g_dim == g.latent_dim(), "--texture '", o.texture, "' takes z_g of size ",
@@ -190,8 +239,16 @@ void register_generate(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "generate", "Generate heads from a trained pipeline: geometry (mesh.obj + latent.yaml) from the geometry model, "
                   "and with --texture the M and H maps from the texture generator");
-  sub->add_option("--geometry", o->geometry, "The geometry model's checkpoint (headforge train configs/*/geometry.yaml)")
-      ->required();
+  auto* geometry = sub->add_option("--geometry", o->geometry,
+                                   "The geometry model's checkpoint (headforge train configs/*/geometry.yaml)");
+  auto* pipe = sub->add_option("--pipeline", o->pipeline,
+                  "A trained pipeline (headforge train configs/*/pipeline.yaml --out PIPE), in place of --geometry: "
+                  "every map, head.yaml and a textured preview.png");
+  geometry->excludes(pipe);
+  sub->add_option("--alpha", o->alpha, "With --pipeline: the skin-tone scalar alpha (1: the sampled tone)")
+      ->capture_default_str();
+  sub->add_option("--texture-res", o->texture_res,
+                  "With --pipeline: the resolution of C, S, displacement and N (default: the pipeline's highest)");
   sub->add_option("--out", o->out, "Output folder: mesh.obj and latent.yaml (with --count N: 0000/ ... <N-1>/)")
       ->required();
   sub->add_option("--class", o->classes, "label=value, repeatable (e.g. --class age=old --class gender=female)");
@@ -202,12 +259,14 @@ void register_generate(CLI::App& app) {
   sub->add_option("--from", o->from, "A latent.yaml to decode again (or edit with --resample-part)");
   sub->add_option("--resample-part", o->resample_part,
                   "With --from: draw this part's latent block anew and keep every other block");
-  sub->add_option("--texture", o->texture,
+  auto* texture = sub->add_option("--texture", o->texture,
                   "A texture checkpoint (headforge train configs/*/texture.yaml): also write maps/melanin_M.exr and "
                   "maps/detail_H.png from its EMA generator");
   sub->add_option("--texture-truncation", o->texture_truncation, "Texture truncation psi (1: none; 0: w_avg)")
       ->capture_default_str();
+  texture->excludes(pipe);
   sub->callback([o, count] {
+    if (o->geometry.empty() && o->pipeline.empty()) throw CLI::RequiredError("--geometry or --pipeline");
     o->count_given = count->count() > 0;
     run_generate(*o);
   });

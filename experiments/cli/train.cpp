@@ -1,22 +1,33 @@
 // headforge train CONFIG [k=v ...]: validates the config (a config error exits 1 before anything starts), then
 // --list-keys / --dry-run print to stdout, or run_training trains. --help lists the registered stages.
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "experiments/cli/train_run.h"
 #include "experiments/cli/verbs.h"
+#include "experiments/stages/pipeline_run.h"
 #include "experiments/stages/stages.h"
+#include "framework/core/error.h"
 #include "framework/io/config/training.h"
 #include "framework/train/stage_registry.h"
 
 namespace hf::cli {
 
+namespace fs = std::filesystem;
+
 namespace {
 
 void run_train(const TrainCliOptions& o) {
   stages::register_all();
+  if (stages::is_pipeline_config(o.config)) {
+    HF_CHECK(!o.list_keys && !o.dry_run, "train ", o.config, ": --list-keys and --dry-run take one stage's config");
+    const auto outcome = stages::run_pipeline(o.config, o.overrides, run_flags(o));
+    if (outcome == stages::PipelineOutcome::finished) std::cout << fs::absolute(o.out).lexically_normal().string() << "\n";
+    return;
+  }
   if (o.list_keys) {
     std::cout << format_key_table(Config::resolve_keys(o.config, o.overrides, training_schema()));
     return;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "framework/io/config/config.h"
+#include "experiments/stages/stage_options.h"
 
 namespace hf::cli {
 
@@ -20,6 +21,9 @@ struct TrainCliOptions {
   std::string log_level = "info";      // trace|debug|info|warn|error|off
   bool print_run_dir = true;           // the run directory on stdout at the end (the train verb's output)
 };
+
+// The run options of the command line, as the stages take them.
+stages::RunFlags run_flags(const TrainCliOptions& opts);
 
 // Trains the stage cfg names (cfg.type_of("")); returns the process's exit code (0 ok, 1 failure).
 int run_training(const Config& cfg, const TrainCliOptions& opts);

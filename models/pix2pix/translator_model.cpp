@@ -85,10 +85,12 @@ std::shared_ptr<TranslatorModel> TranslatorModel::unet(const TranslatorTask& tas
   return std::make_shared<TranslatorModel>(task, net, unet_options().record(g), d, gen, dtype);
 }
 
-Tensor TranslatorModel::translate(const Tensor& inputs) const {
+Tensor TranslatorModel::translate(const Tensor& inputs) const { return translate_as_is(at_trained_resolution(inputs)); }
+
+Tensor TranslatorModel::translate_as_is(const Tensor& inputs) const {
   NoGradGuard ng;
   HF_CHECK(!g_->is_training(), "translator: translate() needs G in eval mode");
-  return task_.decode_target(g_->forward(task_.encode_input(at_trained_resolution(inputs)), nullptr));
+  return task_.decode_target(g_->forward(task_.encode_input(inputs), nullptr));
 }
 
 Tensor TranslatorModel::at_trained_resolution(const Tensor& inputs) const {

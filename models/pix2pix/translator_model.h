@@ -67,6 +67,8 @@ class TranslatorModel : public Module {
   // equals res, the aspect kept (the paper's G_C: G's 256^2 maps upsampled to its 512^2); others unchanged (a
   // fully convolutional G runs at any larger size).
   Tensor at_trained_resolution(const Tensor& inputs) const;
+  // translate() without the resampling: the network on the maps as they are (tiles of a larger map, for one).
+  Tensor translate_as_is(const Tensor& inputs) const;
 
  private:
   TranslatorTask task_;

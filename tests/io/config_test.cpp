@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "experiments/stages/pipeline_run.h"
 #include "experiments/stages/stages.h"
 #include "framework/core/error.h"
 #include "framework/io/config/training.h"
@@ -408,7 +409,10 @@ TEST(RealConfigs, EveryStageConfigOfConfigsSmallValidates) {
     while (std::getline(in, line)) names_a_stage |= line.rfind("stage:", 0) == 0;
     if (!names_a_stage) continue;  // a shared piece, included by others
     SCOPED_TRACE(entry.path().string());
-    EXPECT_NO_THROW(load_training_config(entry.path()));
+    if (stages::is_pipeline_config(entry.path()))  // a pipeline names stage configs: each of them is checked here
+      EXPECT_NO_THROW(stages::plan_pipeline(entry.path(), {"data=x.h5"}, "pipe"));
+    else
+      EXPECT_NO_THROW(load_training_config(entry.path()));
     ++stage_configs;
   }
   EXPECT_GE(stage_configs, 1);

@@ -1,6 +1,6 @@
 #include "framework/io/checkpoint/checkpoint.h"
 
-#include <openssl/evp.h>
+#include "framework/core/sha256.h"
 
 #include <algorithm>
 #include <cstring>
@@ -495,24 +495,13 @@ std::string tensors_sha256(const NamedTensors& tensors) {
   std::vector<const std::pair<std::string, Tensor>*> order;
   for (const auto& e : tensors) order.push_back(&e);
   std::sort(order.begin(), order.end(), [](auto* a, auto* b) { return a->first < b->first; });
-  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
-  HF_CHECK(ctx && EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) == 1, "sha256: OpenSSL could not start a digest");
+  Sha256 h;
   for (const auto* e : order) {
     const Tensor& t = e->second;
     Tensor c = (t.is_contiguous() && t.offset() == 0) ? t : t.contiguous_copy();
-    EVP_DigestUpdate(ctx, c.raw_data(), static_cast<size_t>(c.numel()) * dtype_size(c.dtype()));
+    h.add(c.raw_data(), static_cast<size_t>(c.numel()) * dtype_size(c.dtype()));
   }
-  unsigned char md[EVP_MAX_MD_SIZE];
-  unsigned int len = 0;
-  EVP_DigestFinal_ex(ctx, md, &len);
-  EVP_MD_CTX_free(ctx);
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (unsigned int i = 0; i < len; ++i) {
-    out += hex[md[i] >> 4];
-    out += hex[md[i] & 15];
-  }
-  return out;
+  return h.hex();
 }
 
 }  // namespace hf::io

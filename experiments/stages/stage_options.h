@@ -1,0 +1,22 @@
+// A validated stage config and the command line's run options -> the Trainer's options (train and pipeline share it).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "framework/io/config/config.h"
+#include "framework/train/trainer.h"
+
+namespace hf::stages {
+
+struct RunFlags {
+  std::filesystem::path out;  // --out ("" when not given; it beats run.dir)
+  std::string resume;         // "", "auto" or a checkpoint file
+  std::filesystem::path init;
+  std::string log_level = "info";
+  bool quiet = false;
+};
+
+train::TrainerOptions stage_trainer_options(const Config& cfg, const RunFlags& flags);
+
+}  // namespace hf::stages
