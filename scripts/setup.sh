@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages headforge needs (only those missing), then configures and builds into build/.
 # Idempotent: a second run installs nothing and rebuilds only what changed.
-#   bash scripts/setup.sh [--build-dir DIR] [--sanitize] [--test-subset] [--fuzz] [--no-build]
+#   bash scripts/setup.sh [--build-dir DIR] [--sanitize] [--test-subset] [--fuzz] [--fixture-tools] [--no-build]
 # --test-subset builds only the sanitizer subset of the tests (HEADFORGE_TEST_SUBSET, what .ci/run runs under ASan);
 # --fuzz also installs clang and its libFuzzer and OpenMP runtimes (scripts/fuzz.sh builds the targets).
+# --fixture-tools also installs what the fixture scripts and scripts/convert_weights.py run with (Debian's python3-torch,
+# -torchvision, -scipy, -h5py); the build and the tests never need them.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -13,6 +15,7 @@ sanitize=OFF
 do_build=1
 test_subset=OFF
 fuzz=0
+fixture_tools=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) build_dir="$2"; shift 2 ;;
@@ -20,7 +23,8 @@ while [ $# -gt 0 ]; do
     --no-build) do_build=0; shift ;;
     --test-subset) test_subset=ON; shift ;;
     --fuzz) fuzz=1; shift ;;
-    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    --fixture-tools) fixture_tools=1; shift ;;
+    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option $1" >&2; exit 1 ;;
   esac
 done
@@ -42,9 +46,14 @@ packages=(
   libhdf5-dev          # checkpoints (HDF5 C API)
   libssl-dev           # SHA-256 of checkpoint parameters (libcrypto)
   fonts-dejavu-core    # the font figures' labels are drawn with (OIIO render_text)
+  libzip-dev           # framework/io/npy: .npz archives (pytorch-fid's statistics files)
 )
 if [ "$fuzz" = 1 ]; then
   packages+=(clang libclang-rt-dev libomp-dev)  # scripts/fuzz.sh: libFuzzer and clang's OpenMP; never the default build
+fi
+
+if [ "$fixture_tools" = 1 ]; then
+  packages+=(python3-torch python3-torchvision python3-scipy python3-h5py)  # scripts/make_*_fixtures.py, convert_weights.py
 fi
 
 missing=()
