@@ -37,6 +37,11 @@ find_package(nlohmann_json 3 REQUIRED)
 target_include_directories(hf_framework PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(hf_framework PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(hf_framework PUBLIC ${HDF5_C_LIBRARIES} OpenSSL::Crypto nlohmann_json::nlohmann_json)
+# .npz archives (framework/io/npy: pytorch-fid's statistics files) through libzip, found by pkg-config: Debian's
+# libzip-dev CMake config names /usr/bin/zipcmp and friends, which live in packages it does not depend on.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+target_link_libraries(hf_framework PUBLIC PkgConfig::LIBZIP)
 # The run directory records the git revision of this source tree.
 # Only run_dir.cpp sees the checkout path, so the other files compile the same in any checkout (ccache hits).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/train/run_dir.cpp PROPERTIES

@@ -216,12 +216,7 @@ struct PendingMetric {
 };
 
 constexpr PendingMetric kPendingMetrics[] = {
-    {"fid", "FID on renders of generated vs held-out heads", "a later evaluation issue"},
-    {"kid", "KID on the same renders", "a later evaluation issue"},
-    {"nn", "Nearest-neighbour L2 of generated maps/geometry to the training set", "a later evaluation issue"},
     {"lip-hue", "Lip-hue error against the HSV baseline", "a later evaluation issue"},
-    {"ita", "Individual typology angle of generated skin tones", "a later evaluation issue"},
-    {"features", "Feature statistics used by fid/kid", "a later evaluation issue"},
 };
 
 void add_geometry_options(CLI::App* sub, EvalGeometryOptions& o, bool data_required) {
@@ -237,10 +232,14 @@ void add_geometry_options(CLI::App* sub, EvalGeometryOptions& o, bool data_requi
 void register_eval_skin(CLI::App* eval);         // eval_skin.cpp
 void register_eval_translators(CLI::App* eval);  // eval_translators.cpp
 void register_eval_texture(CLI::App* eval);      // eval_texture.cpp
+void register_eval_fid(CLI::App* eval);          // eval_fid.cpp
+void register_eval_nn(CLI::App* eval);           // eval_nn.cpp
+void register_eval_ita(CLI::App* eval);          // eval_ita.cpp
 
 void register_eval(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "The paper's metrics (working: reconstruction, part-control, "
-                                              "class-samples, texture-gaps; fid, kid, nn, lip-hue, ita, features land later)");
+                                              "class-samples, texture-gaps, skin-tone, edit-effect, skin-statistics, fid, kid, "
+                                              "features, nn, ita; lip-hue lands later)");
   eval->require_subcommand(1);
 
   auto rec = std::make_shared<EvalGeometryOptions>();
@@ -278,6 +277,9 @@ void register_eval(CLI::App& app) {
   register_eval_skin(eval);
   register_eval_translators(eval);
   register_eval_texture(eval);
+  register_eval_fid(eval);
+  register_eval_nn(eval);
+  register_eval_ita(eval);
 
   for (const PendingMetric& m : kPendingMetrics) {
     CLI::App* sub = eval->add_subcommand(m.name, std::string(m.description) + " [not available yet: " + m.lands_with + "]");

@@ -87,7 +87,7 @@ TEST(PendingVerbs, SayWhichIssueBringsThemAndExit1) {
   const std::pair<const char*, const char*> verbs[] = {
       {"retone", "artist-workflow"},
       {"edit", "artist-workflow"}, {"render", "artist-workflow"}, {"export", "artist-workflow"},
-      {"eval fid", "evaluation"},  {"experiment table1", "evaluation"}};
+      {"eval lip-hue", "evaluation"},  {"experiment table1", "evaluation"}};
   for (const auto& [verb, issue] : verbs) {
     SCOPED_TRACE(verb);
     auto r = run_headforge(std::string(verb) + " --some-arg x", kRoot);
