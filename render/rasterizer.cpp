@@ -17,16 +17,6 @@ namespace hf::render {
 
 namespace {
 
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline float dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-inline Vec3 normalized(const Vec3& a) {
-  const float n = std::sqrt(dot(a, a));
-  return n > 0.f ? Vec3{a[0] / n, a[1] / n, a[2] / n} : a;
-}
-
 // Camera basis: right, up, back (the camera looks along -back).
 struct View {
   Vec3 eye, right, up, back;
@@ -34,19 +24,26 @@ struct View {
 };
 
 View make_view(const Camera& c) {
-  View v;
-  v.eye = c.eye;
+  const CameraBasis b = camera_basis(c);
+  HF_CHECK(c.fov_y_degrees > 0.f && c.fov_y_degrees < 179.f, "render camera: fov_y_degrees must be in (0, 179), got ",
+           c.fov_y_degrees);
+  return View{c.eye, b.right, b.up, b.back, 1.f / std::tan(c.fov_y_degrees * 0.5f * std::numbers::pi_v<float> / 180.f)};
+}
+
+}  // namespace
+
+CameraBasis camera_basis(const Camera& c) {
+  CameraBasis v;
   v.back = normalized(sub(c.eye, c.target));
   HF_CHECK(dot(v.back, v.back) > 0.f, "render camera: eye and target coincide at (", c.eye[0], ", ", c.eye[1], ", ",
            c.eye[2], ")");
   v.right = normalized(cross(c.up, v.back));
   HF_CHECK(dot(v.right, v.right) > 0.f, "render camera: the up vector is parallel to the viewing direction");
   v.up = cross(v.back, v.right);
-  HF_CHECK(c.fov_y_degrees > 0.f && c.fov_y_degrees < 179.f, "render camera: fov_y_degrees must be in (0, 179), got ",
-           c.fov_y_degrees);
-  v.focal = 1.f / std::tan(c.fov_y_degrees * 0.5f * std::numbers::pi_v<float> / 180.f);
   return v;
 }
+
+namespace {
 
 constexpr int64_t kBandRows = 8;  // rows per parallel work item
 
@@ -174,21 +171,7 @@ Tensor render_mesh(const io::TriMesh& mesh, const Camera& camera, const Light& l
     big.output_srgb = false;
     for (int c = 0; c < 3; ++c)
       if (settings.output_srgb) big.background[static_cast<size_t>(c)] = static_cast<float>(io::srgb_to_linear(settings.background[static_cast<size_t>(c)]));
-    const Tensor hi = render_mesh(mesh, camera, light, texture, big);
-    const float* h = hi.data<float>();
-    Tensor out = Tensor::empty({3, H, W}, DType::f32);
-    float* o = out.data<float>();
-    parallel_for(H, [&](int64_t r) {
-      for (int64_t c = 0; c < 3; ++c)
-        for (int64_t x = 0; x < W; ++x) {
-          double sum = 0;
-          for (int64_t dy = 0; dy < k; ++dy)
-            for (int64_t dx = 0; dx < k; ++dx) sum += h[(c * H * k + r * k + dy) * W * k + x * k + dx];
-          const double lin = sum / static_cast<double>(k * k);
-          o[(c * H + r) * W + x] = static_cast<float>(settings.output_srgb ? io::linear_to_srgb(lin) : lin);
-        }
-    });
-    return out;
+    return downsample_box(render_mesh(mesh, camera, light, texture, big), k, settings.output_srgb);
   }
   const int64_t W = settings.width, H = settings.height, V = mesh.num_vertices();
   std::vector<double> texels;  // linear albedo, [3, TH, TW]
@@ -255,17 +238,7 @@ Tensor render_mesh(const io::TriMesh& mesh, const Camera& camera, const Light& l
           u += b[static_cast<size_t>(k)] * mesh.uvs[static_cast<size_t>(fu[k])][0];
           v += b[static_cast<size_t>(k)] * mesh.uvs[static_cast<size_t>(fu[k])][1];
         }
-        // Bilinear, clamp to edge; texel centres at ((c + 0.5) / W, 1 - (r + 0.5) / H).
-        const double x = std::clamp(u * TW - 0.5, 0.0, static_cast<double>(TW - 1));
-        const double y = std::clamp((1.0 - v) * TH - 0.5, 0.0, static_cast<double>(TH - 1));
-        const int64_t x0 = static_cast<int64_t>(x), y0 = static_cast<int64_t>(y);
-        const int64_t x1 = std::min(x0 + 1, TW - 1), y1 = std::min(y0 + 1, TH - 1);
-        const double fx = x - static_cast<double>(x0), fy = y - static_cast<double>(y0);
-        for (int c = 0; c < 3; ++c) {
-          const double* ch = tp + c * TH * TW;
-          albedo[c] = static_cast<float>((1 - fy) * ((1 - fx) * ch[y0 * TW + x0] + fx * ch[y0 * TW + x1]) +
-                      fy * ((1 - fx) * ch[y1 * TW + x0] + fx * ch[y1 * TW + x1]));
-        }
+        sample_bilinear(tp, 3, TH, TW, u, v, albedo);
       } else if (!vcol.empty()) {
         for (int c = 0; c < 3; ++c)
           albedo[c] = b[0] * vcol[static_cast<size_t>(t[0] * 3 + c)] + b[1] * vcol[static_cast<size_t>(t[1] * 3 + c)] +
@@ -278,6 +251,27 @@ Tensor render_mesh(const io::TriMesh& mesh, const Camera& camera, const Light& l
     }
   });
   return img;
+}
+
+Tensor downsample_box(const Tensor& linear, int64_t k, bool srgb_out) {
+  HF_CHECK(k >= 1 && linear.dim() == 3 && linear.size(0) == 3 && linear.size(1) % k == 0 && linear.size(2) % k == 0,
+           "downsample_box: expected [3, k H, k W] with k = ", k, ", got ", linear.describe());
+  const int64_t H = linear.size(1) / k, W = linear.size(2) / k;
+  const std::vector<float> hv = linear.to_vector<float>();
+  const float* h = hv.data();
+  Tensor out = Tensor::empty({3, H, W}, DType::f32);
+  float* o = out.data<float>();
+  parallel_for(H, [&](int64_t r) {
+    for (int64_t c = 0; c < 3; ++c)
+      for (int64_t x = 0; x < W; ++x) {
+        double sum = 0;
+        for (int64_t dy = 0; dy < k; ++dy)
+          for (int64_t dx = 0; dx < k; ++dx) sum += h[(c * H * k + r * k + dy) * W * k + x * k + dx];
+        const double lin = sum / static_cast<double>(k * k);
+        o[(c * H + r) * W + x] = static_cast<float>(srgb_out ? io::linear_to_srgb(lin) : lin);
+      }
+  });
+  return out;
 }
 
 Tensor hstack_images(const std::vector<Tensor>& images) {

@@ -6,16 +6,16 @@
 // equal depths resolve to the lower face index, so the result does not depend on the thread count.
 // Triangles with a corner at or behind the near plane are skipped (no clipping): keep the camera outside the mesh.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
 
 #include "framework/core/tensor.h"
 #include "framework/io/mesh/mesh.h"
+#include "render/vec3.h"
 
 namespace hf::render {
-
-using Vec3 = std::array<float, 3>;
 
 struct Camera {
   Vec3 eye{0.f, 0.f, 60.f};
@@ -60,6 +60,31 @@ std::vector<Vec3> vertex_normals(const io::TriMesh& mesh);
 
 // Visibility only (z-buffer), parallel over bands of rows.
 Fragments rasterize(const io::TriMesh& mesh, const Camera& camera, int64_t width, int64_t height);
+
+// The camera's orthonormal frame in world space: right, up, and back (the camera looks along -back).
+struct CameraBasis {
+  Vec3 right, up, back;
+};
+CameraBasis camera_basis(const Camera& camera);
+
+// Bilinear lookup of a channels-first texture [channels, th, tw] at (u, v), clamped to the edge; texel centres at
+// ((c + 0.5) / tw, 1 - (r + 0.5) / th) (v up, image row 0 at the top). Writes `channels` values to `out`.
+template <typename T>
+void sample_bilinear(const T* texels, int64_t channels, int64_t th, int64_t tw, double u, double v, float* out) {
+  const double x = std::clamp(u * static_cast<double>(tw) - 0.5, 0.0, static_cast<double>(tw - 1));
+  const double y = std::clamp((1.0 - v) * static_cast<double>(th) - 0.5, 0.0, static_cast<double>(th - 1));
+  const int64_t x0 = static_cast<int64_t>(x), y0 = static_cast<int64_t>(y);
+  const int64_t x1 = std::min(x0 + 1, tw - 1), y1 = std::min(y0 + 1, th - 1);
+  const double fx = x - static_cast<double>(x0), fy = y - static_cast<double>(y0);
+  for (int64_t c = 0; c < channels; ++c) {
+    const T* ch = texels + c * th * tw;
+    out[c] = static_cast<float>((1 - fy) * ((1 - fx) * ch[y0 * tw + x0] + fx * ch[y0 * tw + x1]) +
+                                fy * ((1 - fx) * ch[y1 * tw + x0] + fx * ch[y1 * tw + x1]));
+  }
+}
+
+// The mean of each k x k block of a linear-light image [3, k H, k W] -> [3, H, W], sRGB-encoded when `srgb_out`.
+Tensor downsample_box(const Tensor& linear, int64_t k, bool srgb_out);
 
 // Shaded image float32 [3, height, width]. `texture` (may be null) is float32 [3, H, W] and needs mesh UVs.
 Tensor render_mesh(const io::TriMesh& mesh, const Camera& camera, const Light& light, const Tensor* texture,

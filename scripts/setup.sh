@@ -42,7 +42,11 @@ packages=(
   libhdf5-dev          # checkpoints (HDF5 C API)
   libssl-dev           # SHA-256 of checkpoint parameters (libcrypto)
   fonts-dejavu-core    # the font figures' labels are drawn with (OIIO render_text)
+  libtinygltf-dev      # render/export_gltf: the .glb writer (and the tests' reader)
+  nodejs               # runs the Khronos glTF-Validator in the export test (scripts/validate_gltf.mjs)
 )
+# npm installs the validator; a node that ships its own npm (not Debian's) needs no package for it.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 if [ "$fuzz" = 1 ]; then
   packages+=(clang libclang-rt-dev libomp-dev)  # scripts/fuzz.sh: libFuzzer and clang's OpenMP; never the default build
 fi
@@ -57,6 +61,17 @@ if [ ${#missing[@]} -gt 0 ]; then
   if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
   "${sudo_cmd[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+# The Khronos glTF-Validator, pinned, into .tools/ (ignored by git); the export test skips without it. Without a
+# network a developer's setup goes on, saying so; CI's fails.
+validator_version=2.0.0-dev.3.10
+if ! grep -qs "\"version\": \"$validator_version\"" "$root/.tools/node_modules/gltf-validator/package.json"; then
+  echo "setup.sh: installing gltf-validator@$validator_version into .tools/" >&2
+  if ! npm install --prefix "$root/.tools" --no-audit --no-fund --silent "gltf-validator@$validator_version" >&2; then
+    if [ "${CI:-}" = true ]; then echo "setup.sh: npm install gltf-validator failed" >&2; exit 1; fi
+    echo "setup.sh: warning: npm install gltf-validator failed; the glTF validation test will be skipped" >&2
+  fi
 fi
 
 [ "$do_build" = 1 ] || exit 0

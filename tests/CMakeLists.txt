@@ -23,6 +23,9 @@ target_include_directories(headforge-tests PRIVATE ${PROJECT_SOURCE_DIR})
 # The bad-input corpus spoils HDF5 files (drops a group, rewrites an attribute) with HDF5's C API.
 find_package(HDF5 REQUIRED COMPONENTS C)
 target_include_directories(headforge-tests PRIVATE ${HDF5_INCLUDE_DIRS})
+# The export tests read the .glb back with tinygltf.
+find_package(TinyGLTF REQUIRED)
+target_link_libraries(headforge-tests PRIVATE TinyGLTF::TinyGLTF)
 # Only support/source_root.cpp sees the checkout path, so the other files compile the same in any checkout.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/support/source_root.cpp PROPERTIES
                             COMPILE_DEFINITIONS HEADFORGE_SOURCE_ROOT="${HEADFORGE_SOURCE_ROOT}")

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
     hf::cli::register_encode(app);
     hf::cli::register_eval(app);
     hf::cli::register_maps(app);
+    hf::cli::register_render(app);
+    hf::cli::register_export(app);
     hf::cli::register_pending(app);
     // CLI11 would answer a mistyped verb with "A subcommand is required"; name the word and the verbs instead.
     if (argc > 1 && argv[1][0] != '-') {

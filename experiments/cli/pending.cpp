@@ -18,8 +18,6 @@ struct PendingVerb {
 constexpr PendingVerb kPending[] = {
     {"retone", "Artist workflow: change a generated head's skin tone", "a later artist-workflow issue"},
     {"edit", "Artist workflow: edit a generated head's geometry or texture", "a later artist-workflow issue"},
-    {"render", "Preview renders of a head", "a later artist-workflow issue"},
-    {"export", "Export a head for artists: glTF 2.0 / OBJ + MTL with every map", "a later artist-workflow issue"},
     {"experiment", "Reproduce a paper table end to end: table1, table2, table3", "a later evaluation issue"},
 };
 

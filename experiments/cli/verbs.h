@@ -14,6 +14,8 @@ void register_generate(CLI::App& app);
 void register_encode(CLI::App& app);
 void register_eval(CLI::App& app);
 void register_maps(CLI::App& app);
+void register_render(CLI::App& app);
+void register_export(CLI::App& app);
 void register_pending(CLI::App& app);  // the verbs whose issue has not landed yet (pending.cpp)
 
 // The exit code a verb's callback asks for (main returns it; 0 unless set). Errors are thrown, not set.
