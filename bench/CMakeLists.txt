@@ -2,5 +2,5 @@
 file(GLOB HF_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(headforge-bench ${HF_BENCH_SOURCES})
 target_include_directories(headforge-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(headforge-bench PRIVATE hf_models hf_losses hf_framework benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(headforge-bench PRIVATE hf_render hf_models hf_losses hf_framework benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(headforge-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -79,6 +79,8 @@ struct BufferBuilder {
 
 void write_head_glb(const fs::path& head_dir, const fs::path& glb) {
   const HeadFolder head = open_head_folder(head_dir);
+  const fs::path parent = glb.has_parent_path() ? glb.parent_path() : fs::path(".");
+  HF_CHECK(fs::is_directory(parent), "export: cannot write ", glb.string(), ": no folder ", parent.string());
   const ExportImages images = export_images(head);
   const io::TriMesh& mesh = head.mesh;
   const std::vector<Vec3> vn = vertex_normals(mesh);
@@ -172,8 +174,6 @@ void write_head_glb(const fs::path& head_dir, const fs::path& glb) {
   tinygltf::TinyGLTF writer;
   HF_CHECK(writer.WriteGltfSceneToStream(&model, os, /*prettyPrint=*/false, /*writeBinary=*/true),
            "export: tinygltf could not serialise ", glb.string());
-  const fs::path parent = glb.has_parent_path() ? glb.parent_path() : fs::path(".");
-  HF_CHECK(fs::is_directory(parent), "export: cannot write ", glb.string(), ": no folder ", parent.string());
   train::write_file_atomic(glb, os.str());
 }
 

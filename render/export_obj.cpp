@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 void write_head_obj(const fs::path& head_dir, const fs::path& out_dir) {
   const HeadFolder head = open_head_folder(head_dir);
   read_surface_maps(head);  // the same checks as render and glTF: every map readable, square, of its channel count
-  const fs::path target = fs::absolute(out_dir).lexically_normal();
+  fs::path target = fs::absolute(out_dir).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "out/"
   const fs::path parent = target.parent_path();
   HF_CHECK(fs::is_directory(parent), "export: cannot write ", out_dir.string(), ": no folder ", parent.string());
   if (fs::exists(target)) {

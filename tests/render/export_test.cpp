@@ -165,14 +165,13 @@ TEST_F(HeadExport, ObjFolderHoldsMeshMaterialAndMaps) {
 TEST_F(HeadExport, FailedExportsLeaveNothing) {
   test::write_test_head(dir_ / "head");
   io::write_image(dir_ / "head/maps/normal_N.png", Tensor::full({3, 8, 4}, 0.5));  // not square
+  fs::create_directories(dir_ / "out");
   try {
     write_head_glb(dir_ / "head", dir_ / "out/head.glb");
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_HAS(e.what(), "normal_N.png");
   }
-  fs::create_directories(dir_ / "out");
-  EXPECT_THROW(write_head_glb(dir_ / "head", dir_ / "out/head.glb"), Error);
   EXPECT_THROW(write_head_obj(dir_ / "head", dir_ / "out/obj"), Error);
   EXPECT_TRUE(fs::is_empty(dir_ / "out")) << "a failed export left files in " << (dir_ / "out");
   // No folder for the .glb: named.
