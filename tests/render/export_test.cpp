@@ -131,7 +131,7 @@ TEST_F(HeadExport, KhronosValidatorFindsNoError) {
   std::ifstream in(report);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(status, 0) << text;
-  EXPECT_HAS(text, "0 errors");
+  EXPECT_HAS(text, ": 0 errors,");
 }
 
 TEST_F(HeadExport, ObjFolderHoldsMeshMaterialAndMaps) {
