@@ -86,7 +86,7 @@ TEST(InfoCli, ConfigAsYamlAndJson) {
 TEST(PendingVerbs, SayWhichIssueBringsThemAndExit1) {
   const std::pair<const char*, const char*> verbs[] = {
       {"retone", "artist-workflow"},
-      {"edit", "artist-workflow"}, {"render", "artist-workflow"}, {"export", "artist-workflow"},
+      {"edit", "artist-workflow"},
       {"eval fid", "evaluation"},  {"experiment table1", "evaluation"}};
   for (const auto& [verb, issue] : verbs) {
     SCOPED_TRACE(verb);
