@@ -85,8 +85,6 @@ TEST(InfoCli, ConfigAsYamlAndJson) {
 
 TEST(PendingVerbs, SayWhichIssueBringsThemAndExit1) {
   const std::pair<const char*, const char*> verbs[] = {
-      {"retone", "artist-workflow"},
-      {"edit", "artist-workflow"}, {"render", "artist-workflow"}, {"export", "artist-workflow"},
       {"eval lip-hue", "evaluation"},  {"experiment table1", "evaluation"}};
   for (const auto& [verb, issue] : verbs) {
     SCOPED_TRACE(verb);
