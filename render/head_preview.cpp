@@ -11,7 +11,7 @@
 
 namespace hf::render {
 
-Tensor head_preview(const io::TriMesh& head, int64_t size, const Tensor* texture) {
+Tensor head_preview(const io::TriMesh& head, int64_t size) {
   HF_CHECK(size >= 16, "head_preview: size ", size, " must be at least 16");
   HF_CHECK(!head.positions.empty(), "head_preview: the mesh has no vertices");
   Vec3 lo = head.positions[0], hi = lo;
@@ -29,15 +29,15 @@ Tensor head_preview(const io::TriMesh& head, int64_t size, const Tensor* texture
   light.direction = {-0.4f, 0.5f, 1.f};
   std::vector<Tensor> views;
   for (const float yaw : {0.f, -40.f})
-    views.push_back(render_mesh(head, orbit_camera(centre, distance, yaw, 5.f, fov), light, texture, rs));
+    views.push_back(render_mesh(head, orbit_camera(centre, distance, yaw, 5.f, fov), light, nullptr, rs));
   return hstack_images(views);
 }
 
-void write_head_preview(const std::filesystem::path& png, const io::TriMesh& head, int64_t size, const Tensor* texture) {
+void write_head_preview(const std::filesystem::path& png, const io::TriMesh& head, int64_t size) {
   io::ImageWriteOptions w;
   w.tensor = io::ColorEncoding::srgb;
   w.file = io::ColorEncoding::srgb;
-  io::write_image(png, head_preview(head, size, texture), w);
+  io::write_image(png, head_preview(head, size), w);
 }
 
 }  // namespace hf::render

@@ -9,12 +9,10 @@
 
 namespace hf::render {
 
-// float32 [3, size, 2 * size], sRGB-encoded values in [0, 1]. size >= 16. `texture` (may be null): an sRGB-encoded
-// colour map [3, H, W] (the reflectance C) sampled through the mesh's UVs.
-Tensor head_preview(const io::TriMesh& head, int64_t size = 256, const Tensor* texture = nullptr);
+// float32 [3, size, 2 * size], sRGB-encoded values in [0, 1]. size >= 16.
+Tensor head_preview(const io::TriMesh& head, int64_t size = 256);
 
 // head_preview written as an sRGB PNG (atomically, as io::write_image writes).
-void write_head_preview(const std::filesystem::path& png, const io::TriMesh& head, int64_t size = 256,
-                        const Tensor* texture = nullptr);
+void write_head_preview(const std::filesystem::path& png, const io::TriMesh& head, int64_t size = 256);
 
 }  // namespace hf::render

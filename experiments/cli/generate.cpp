@@ -29,7 +29,9 @@
 #include "models/pipeline/head_pipeline.h"
 #include "models/stylegan2/texture_checkpoint.h"
 #include "models/stylegan2/texture_maps.h"
+#include "render/export_gltf.h"
 #include "render/head_preview.h"
+#include "render/head_render.h"
 
 namespace hf::cli {
 
@@ -82,7 +84,8 @@ void write_pipeline_maps(const fs::path& dir, const io::TriMesh& head, const sty
   r.pipeline_sha256 = pipeline::pipeline_sha256(p.path());
   r.maps = pipeline::head_map_files();
   pipeline::write_head_record(dir, r);
-  render::write_head_preview(dir / "preview.png", head, 256, &m.derived.reflectance_C);
+  render::write_head_render(dir, dir / "preview.png");  // as `headforge render DIR` draws it
+  render::write_head_glb(dir, dir / "head.glb");
 }
 
 mesh_vae::ClassRequest parse_classes(const std::vector<std::string>& flags) {

@@ -9,7 +9,8 @@
 #include "framework/core/strings.h"
 #include "framework/io/image/image.h"
 #include "framework/io/mesh/mesh.h"
-#include "render/head_preview.h"
+#include "render/export_gltf.h"
+#include "render/head_render.h"
 
 namespace hf::cli {
 
@@ -54,7 +55,8 @@ void write_derived_head(const SourceHead& src, const fs::path& out, const pipeli
     record.pipeline = fs::absolute(src.pipeline->path()).lexically_normal().string();
     record.pipeline_sha256 = pipeline::pipeline_sha256(src.pipeline->path());
     pipeline::write_head_record(tmp, record);
-    render::write_head_preview(tmp / "preview.png", io::read_mesh(tmp / "mesh.obj"), 256, &derived.reflectance_C);
+    render::write_head_render(tmp, tmp / "preview.png");
+    render::write_head_glb(tmp, tmp / "head.glb");
     if (fs::exists(target)) fs::remove(target);
     fs::rename(tmp, target);
   } catch (const fs::filesystem_error& e) {

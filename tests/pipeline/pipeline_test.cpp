@@ -148,7 +148,7 @@ TEST_F(PipelineTest, GenerateWritesEveryMapAndIsDeterministic) {
     EXPECT_EQ(io::probe_image(a / "maps" / f).width, 32);
     EXPECT_EQ(bytes_of(a / "maps" / f), bytes_of(b / "maps" / f));
   }
-  for (const char* f : {"mesh.obj", "latent.yaml", "head.yaml", "preview.png"}) EXPECT_TRUE(fs::is_regular_file(a / f)) << f;
+  for (const char* f : {"mesh.obj", "latent.yaml", "head.yaml", "preview.png", "head.glb"}) EXPECT_TRUE(fs::is_regular_file(a / f)) << f;
   const pipeline::HeadRecord r = pipeline::read_head_record(a);
   EXPECT_EQ(r.source, "generate");
   EXPECT_EQ(r.skin_tone_alpha, 1.0);
