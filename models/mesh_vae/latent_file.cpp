@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "framework/core/error.h"
+#include "framework/io/yaml/format_file.h"
 
 namespace hf::mesh_vae {
 
@@ -113,21 +114,9 @@ void write_latent_file(const fs::path& path, const LatentFile& l) {
 
 LatentFile read_latent_file(const fs::path& path) {
   const std::string name = path.string();
-  std::error_code ec;
-  HF_CHECK(fs::is_regular_file(path, ec), "latent file '", name, "' not found");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(name);
-  } catch (const YAML::Exception& e) {
-    HF_FAIL("latent file '", name, "': not valid YAML (", e.what(), ")");
-  }
-  HF_CHECK(root.IsMap() && root["format"] && root["format"].as<std::string>() == kLatentFormat, "latent file '", name,
-           "': not a headforge latent file (expected format: ", kLatentFormat, ")");
+  const YAML::Node root = io::load_format_file(path, "latent file", "latent", kLatentFormat, kLatentVersion);
   LatentFile l;
   try {
-    const int64_t version = root["version"].as<int64_t>();
-    HF_CHECK(version >= 1 && version <= kLatentVersion, "latent file '", name, "': version ", version,
-             ", this build reads versions 1 to ", kLatentVersion);
     auto str = [&](const char* key) { return root[key] ? root[key].as<std::string>() : std::string(); };
     l.source = str("source");
     l.checkpoint = str("checkpoint");

@@ -5,6 +5,7 @@
 
 #include "framework/core/error.h"
 #include "framework/io/image/image.h"
+#include "framework/io/yaml/format_file.h"
 #include "framework/ops/ops.h"
 #include "framework/train/run_dir.h"
 
@@ -131,19 +132,9 @@ void check_head_folder(const fs::path& dir) {
 HeadRecord read_head_record(const fs::path& dir) {
   check_head_folder(dir);
   const std::string name = (dir / "head.yaml").string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(name);
-  } catch (const YAML::Exception& e) {
-    HF_FAIL("head file '", name, "': not valid YAML (", e.what(), ")");
-  }
-  HF_CHECK(root.IsMap() && root["format"] && root["format"].as<std::string>() == kHeadFormat, "head file '", name,
-           "': not a headforge head file (expected format: ", kHeadFormat, ")");
+  const YAML::Node root = io::load_format_file(dir / "head.yaml", "head file", "head", kHeadFormat, kHeadVersion);
   HeadRecord r;
   try {
-    const int64_t version = root["version"].as<int64_t>();
-    HF_CHECK(version >= 1 && version <= kHeadVersion, "head file '", name, "': version ", version,
-             ", this build reads versions 1 to ", kHeadVersion);
     auto str = [&](const char* key) { return root[key] ? root[key].as<std::string>() : std::string(); };
     r.source = str("source");
     if (root["classes"])

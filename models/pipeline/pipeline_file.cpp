@@ -8,6 +8,7 @@
 
 #include "framework/core/error.h"
 #include "framework/core/sha256.h"
+#include "framework/io/yaml/format_file.h"
 #include "framework/train/run_dir.h"
 
 namespace hf::pipeline {
@@ -34,23 +35,12 @@ fs::path pipeline_file_path(const fs::path& pipe) {
 PipelineFile read_pipeline_file(const fs::path& pipe) {
   const fs::path file = pipeline_file_path(pipe);
   const std::string name = file.string();
-  std::error_code ec;
-  HF_CHECK(fs::is_regular_file(file, ec), "pipeline '", name, "' not found (a folder written by headforge train "
-           "configs/*/pipeline.yaml holds pipeline.yaml)");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(name);
-  } catch (const YAML::Exception& e) {
-    HF_FAIL("pipeline '", name, "': not valid YAML (", e.what(), ")");
-  }
-  HF_CHECK(root.IsMap() && root["format"] && root["format"].as<std::string>() == kPipelineFormat, "pipeline '", name,
-           "': not a headforge pipeline file (expected format: ", kPipelineFormat, ")");
+  const YAML::Node root = io::load_format_file(file, "pipeline", "pipeline", kPipelineFormat, kPipelineVersion,
+                                               " (a folder written by headforge train configs/*/pipeline.yaml holds "
+                                               "pipeline.yaml)");
   PipelineFile p;
   p.dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   try {
-    const int64_t version = root["version"].as<int64_t>();
-    HF_CHECK(version >= 1 && version <= kPipelineVersion, "pipeline '", name, "': version ", version,
-             ", this build reads versions 1 to ", kPipelineVersion);
     HF_CHECK(root["stages"] && root["stages"].IsMap() && root["stages"].size() > 0, "pipeline '", name,
              "': no stages map");
     for (const auto& kv : root["stages"]) {
