@@ -1,28 +1,29 @@
-// headforge demo: the pipeline so far, end to end on the embedded default (a synthetic scan set the project makes
-// itself, design.md §1 "Newcomer"): synth a small biophysical scan set on the built-in template -> prepare it into
-// an HDF5 dataset -> train the part-based geometry VAE F briefly (configs/small/geometry.yaml, fewer epochs) ->
-// generate a class-conditional head -> render a preview. Everything lands in --out (default demo-out/).
+// headforge demo: the whole artist workflow on the embedded default (a synthetic scan set the project makes itself,
+// design.md §1 "Newcomer"; issue 14): synth a small biophysical scan set on the built-in template -> prepare it into
+// an HDF5 dataset -> train the small pipeline (configs/small/pipeline.yaml: F, G, G_A, G_C, G_Es, G_En, --epochs
+// each) -> four heads of different classes -> a retone strip of five alphas -> an edit (the beard region erased
+// from H) -> a turntable render -> index.html showing them with their glTF files. Everything lands in --out
+// (default demo-out/).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "datasets/dataset/map_data.h"
 #include "datasets/prepare/prepare.h"
 #include "datasets/synth/synth.h"
 #include "datasets/template/load_template.h"
-#include "experiments/cli/train_run.h"
 #include "experiments/cli/verbs.h"
-#include "experiments/stages/stages.h"
+#include "experiments/stages/pipeline_run.h"
 #include "framework/core/error.h"
-#include "framework/core/rng.h"
-#include "framework/io/config/training.h"
-#include "framework/io/mesh/mesh.h"
-#include "framework/ops/shape.h"
-#include "models/mesh_vae/geometry_generator.h"
-#include "render/head_preview.h"
+#include "framework/core/strings.h"
+#include "framework/io/image/image.h"
+#include "framework/ops/ops.h"
+#include "framework/train/run_dir.h"
 
 namespace hf::cli {
 
@@ -33,8 +34,8 @@ namespace fs = std::filesystem;
 struct DemoOptions {
   std::string out = "demo-out";
   int64_t subjects = 64;
-  int64_t res = 32;
-  int64_t epochs = 24;
+  int64_t res = 64;
+  int64_t epochs = 4;
   uint64_t seed = 1;
   bool quiet = false;
 };
@@ -65,9 +66,36 @@ class Stopwatch {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
+// Runs one verb in this process, as `headforge ARGS...` would (the demo is what a user would type).
+void run_verb(const std::vector<std::string>& args) {
+  CLI::App app{"headforge"};
+  app.require_subcommand(1);
+  register_generate(app);
+  register_retone(app);
+  register_edit(app);
+  register_render(app);
+  std::vector<std::string> words{"headforge"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& e) {
+    HF_FAIL("demo: headforge ", join(args, " "), ": ", e.what());
+  }
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
 void run_demo(const DemoOptions& o) {
   HF_CHECK(o.subjects >= 8, "demo: --subjects must be at least 8 (a train and a test split), got ", o.subjects);
   HF_CHECK(o.epochs >= 1, "demo: --epochs must be at least 1, got ", o.epochs);
+  HF_CHECK(o.res >= 64 && o.res % 64 == 0, "demo: --res must be a multiple of 64 (the small translators' U-Nets halve "
+           "the maps six times), got ", o.res);
   const fs::path out = o.out;
   std::error_code ec;
   // A folder an earlier demo made (it holds the marker) is made anew; anything else that is not empty is refused.
@@ -104,44 +132,82 @@ void run_demo(const DemoOptions& o) {
   const double t_prepare = clock.lap();
   say("prepared " + (out / "dataset.h5").string() + " in " + std::to_string(t_prepare) + " s");
 
-  // 3. Train the geometry generator F briefly (the small config's model, fewer epochs).
-  stages::register_all();
-  const Config cfg = load_training_config(small_config("geometry.yaml"),
-                                          {"data=" + fs::absolute(out / "dataset.h5").string(),
-                                           "train.epochs=" + std::to_string(o.epochs),
-                                           "run.seed=" + std::to_string(o.seed)});
-  TrainCliOptions to;
-  to.out = (out / "geometry").string();
-  to.quiet = o.quiet;
-  to.print_run_dir = false;  // the demo prints its own summary
-  to.log_level = o.quiet ? "off" : "warn";
-  HF_CHECK(run_training(cfg, to) == 0, "demo: training the geometry generator failed (see ", to.out, "/log.txt)");
+  // 3. The small pipeline, every stage for --epochs epochs: F, G, G_A, G_C, G_Es, G_En (a progress line per stage).
+  const fs::path pipe = fs::absolute(out / "pipeline");
+  const auto outcome = stages::run_pipeline(
+      small_config("pipeline.yaml"),
+      {"data=" + fs::absolute(out / "dataset.h5").string(), "res=" + std::to_string(o.res),
+       "train.epochs=" + std::to_string(o.epochs), "run.seed=" + std::to_string(o.seed)},
+      {.out = pipe, .resume = "", .init = "", .log_level = o.quiet ? "off" : "warn", .quiet = o.quiet});
+  HF_CHECK(outcome == stages::PipelineOutcome::finished, "demo: the pipeline's training was interrupted (continue "
+           "it with headforge train configs/small/pipeline.yaml ... --out ", pipe.string(), " --resume auto)");
   const double t_train = clock.lap();
-  const fs::path ckpt = out / "geometry" / "checkpoints" / "latest.h5";
-  say("trained the geometry VAE for " + std::to_string(o.epochs) + " epochs in " + std::to_string(t_train) + " s -> " +
-      ckpt.string());
+  say("trained the small pipeline for " + std::to_string(o.epochs) + " epochs a stage in " + std::to_string(t_train) +
+      " s -> " + pipe.string());
 
-  // 4. Generate one class-conditional head (z_g from the training statistics of adult females) and render it.
-  const auto generator = mesh_vae::GeometryGenerator::open(ckpt);
-  const mesh_vae::GeometryGenerator& g = *generator;
-  const mesh_vae::SamplingDistribution dist = g.class_sampler().resolve({{"age", "adult"}, {"gender", "female"}});
-  Generator gen(o.seed, 0);
-  const std::vector<float> z = mesh_vae::sample_latent(dist, 1.0, gen);
-  const Tensor v = g.decode_vertices(Tensor::from_vector<float>(z, {1, g.latent_dim()}));
-  const io::TriMesh head = mesh_vae::template_mesh_with(g.head_template(), reshape(v, {v.size(1), 3}));
-  fs::create_directories(out / "head");
-  io::write_obj(out / "head" / "mesh.obj", head);
-  render::write_head_preview(out / "head" / "preview.png", head);
+  // 4. Four heads of different classes (each with maps, head.yaml, preview.png, head.glb).
+  const std::vector<std::vector<std::string>> classes{{"age=adult", "gender=female", "ethnicity=g1"},
+                                                      {"age=adult", "gender=male", "ethnicity=g6"},
+                                                      {"age=old", "gender=male", "ethnicity=g3"},
+                                                      {"age=young", "gender=female", "ethnicity=g5"}};
+  std::vector<fs::path> heads;
+  for (size_t i = 0; i < classes.size(); ++i) {
+    const fs::path dir = out / "heads" / ("head" + std::to_string(i));
+    std::vector<std::string> args{"generate", "--pipeline", pipe.string(), "--out", dir.string(),
+                                  "--seed", std::to_string(o.seed + i)};
+    for (const std::string& c : classes[i]) args.insert(args.end(), {"--class", c});
+    run_verb(args);
+    heads.push_back(dir);
+  }
   const double t_generate = clock.lap();
+  say("generated " + std::to_string(heads.size()) + " heads in " + std::to_string(t_generate) + " s");
 
-  std::printf("demo (SYNTHETIC data): synth %.1f s, prepare %.1f s, train %.1f s, generate %.1f s\n", t_synth,
-              t_prepare, t_train, t_generate);
+  // 5. A retone strip of five alphas of the first head, and an edit: the second head's beard region erased from H.
+  const std::vector<std::string> alphas{"0.5", "0.75", "1", "1.5", "2.5"};
+  std::vector<fs::path> retones;
+  for (const std::string& a : alphas) {
+    const fs::path dir = out / "retone" / ("alpha_" + a);
+    run_verb({"retone", heads[0].string(), "--alpha", a, "--out", dir.string()});
+    retones.push_back(dir);
+  }
+  run_verb({"render", heads[0].string(), "--turntable", "4", "--size", "256", "256", "--out",
+            (out / "turntable.png").string()});
+  const data::MapData d = data::read_map_data(out / "dataset.h5", o.res, {});
+  const Tensor beard = to_dtype(unsqueeze(d.masks.at("beard"), 0), DType::f32);
+  io::write_image(out / "beard_mask.png", beard);
+  const fs::path edited = out / "edit" / "head1_no_beard";
+  run_verb({"edit", heads[1].string(), "--erase-mask", (out / "beard_mask.png").string(), "--out", edited.string()});
+  const double t_edit = clock.lap();
+
+  // 6. index.html: every picture with its glTF beside it.
+  std::ostringstream html;
+  html << "<!doctype html><meta charset=utf-8><title>headforge demo (SYNTHETIC data)</title>\n"
+       << "<h1>headforge demo</h1><p>Everything here comes from a SYNTHETIC scan set (" << set.subjects.size()
+       << " subjects, " << o.res << "&sup2; maps) and the small pipeline trained " << o.epochs
+       << " epochs a stage: expect early-training textures.</p>\n<h2>Four heads</h2>\n";
+  auto figure = [&](const fs::path& dir, const std::string& caption) {
+    const fs::path rel = fs::relative(dir, out);
+    html << "<figure style='display:inline-block'><img src='" << (rel / "preview.png").string()
+         << "' width=256><figcaption>" << html_escape(caption) << " &middot; <a href='" << (rel / "head.glb").string()
+         << "'>glb</a></figcaption></figure>\n";
+  };
+  for (size_t i = 0; i < heads.size(); ++i) figure(heads[i], join(classes[i], ", "));
+  html << "<h2>Retone: alpha " << join(alphas, ", ") << "</h2>\n";
+  for (size_t i = 0; i < retones.size(); ++i) figure(retones[i], "alpha " + alphas[i]);
+  html << "<h2>Turntable</h2><img src='turntable.png'>\n<h2>Edit: the beard region erased from H</h2>\n";
+  figure(heads[1], "before");
+  figure(edited, "after");
+  train::write_file_atomic(out / "index.html", html.str());
+
+  std::printf("demo (SYNTHETIC data): synth %.1f s, prepare %.1f s, train %.1f s, generate %.1f s, retone+edit %.1f s\n",
+              t_synth, t_prepare, t_train, t_generate, t_edit);
   std::printf("  scan set:  %s (%zu subjects, %lld^2 maps)\n", (out / "scans").string().c_str(), set.subjects.size(),
               static_cast<long long>(o.res));
   std::printf("  dataset:   %s\n", (out / "dataset.h5").string().c_str());
-  std::printf("  geometry:  %s\n", ckpt.string().c_str());
-  std::printf("  head:      %s and %s (age=adult, gender=female)\n", (out / "head" / "mesh.obj").string().c_str(),
-              (out / "head" / "preview.png").string().c_str());
+  std::printf("  pipeline:  %s\n", (pipe / "pipeline.yaml").string().c_str());
+  std::printf("  heads:     %s (4 classes), %s (5 alphas), %s\n", (out / "heads").string().c_str(),
+              (out / "retone").string().c_str(), edited.string().c_str());
+  std::printf("  open:      %s\n", (out / "index.html").string().c_str());
 }
 
 }  // namespace
@@ -149,13 +215,14 @@ void run_demo(const DemoOptions& o) {
 void register_demo(CLI::App& app) {
   auto opts = std::make_shared<DemoOptions>();
   CLI::App* sub = app.add_subcommand(
-      "demo", "Run the pipeline so far on the embedded default: synth -> prepare -> train geometry -> generate a head");
+      "demo", "The whole workflow on the embedded default: synth -> prepare -> train the small pipeline -> four heads, "
+              "a retone strip, an edit, renders and glTF -> index.html");
   sub->add_option("--out", opts->out,
                   "Folder for everything the demo makes (new, empty, or an earlier demo's, which is replaced)")
       ->capture_default_str();
   sub->add_option("--subjects", opts->subjects, "Synthetic subjects")->capture_default_str();
   sub->add_option("--res", opts->res, "Map resolution")->capture_default_str();
-  sub->add_option("--epochs", opts->epochs, "Geometry training epochs")->capture_default_str();
+  sub->add_option("--epochs", opts->epochs, "Training epochs of every stage (train.epochs)")->capture_default_str();
   sub->add_option("--seed", opts->seed, "Seed of every step")->capture_default_str();
   sub->add_flag("--quiet", opts->quiet, "No progress lines on stderr");
   sub->callback([opts] { run_demo(*opts); });

@@ -1,4 +1,4 @@
-// `headforge demo` runs the pipeline so far end to end on a small synthetic set.
+// `headforge demo` runs the whole artist workflow end to end on a small synthetic set (issue 14).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,17 +12,23 @@ namespace {
 
 class DemoCli : public test::TempDirTest {};
 
-TEST_F(DemoCli, RunsSynthPrepareTrainAndGenerate) {
-  const auto r = test::run_headforge("demo --out out --subjects 8 --res 16 --epochs 1 --quiet", dir_);
+TEST_F(DemoCli, RunsTheWholeWorkflow) {
+  // An earlier demo's folder (it holds the marker) is replaced: a stale file in it goes.
+  std::filesystem::create_directories(dir_ / "out");
+  std::ofstream(dir_ / "out" / ".headforge-demo") << "earlier demo";
+  std::ofstream(dir_ / "out" / "stale.txt") << "from the earlier demo";
+  const auto r = test::run_headforge("demo --out out --subjects 8 --epochs 1 --quiet", dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("SYNTHETIC"), std::string::npos) << r.out;
-  for (const char* f : {"out/scans/manifest.yaml", "out/dataset.h5", "out/geometry/checkpoints/latest.h5",
-                        "out/head/mesh.obj", "out/head/preview.png"})
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / "stale.txt"));
+  for (const char* f : {"out/scans/manifest.yaml", "out/dataset.h5", "out/pipeline/pipeline.yaml",
+                        "out/heads/head0/preview.png", "out/heads/head3/head.glb", "out/heads/head3/maps/normal_N.png",
+                        "out/retone/alpha_0.5/maps/color_A.png", "out/retone/alpha_2.5/preview.png",
+                        "out/edit/head1_no_beard/maps/reflectance_C.png", "out/turntable.png", "out/index.html"})
     EXPECT_TRUE(std::filesystem::exists(dir_ / f)) << f;
-  // Run again into the same folder: the earlier demo's output is replaced.
-  const auto again = test::run_headforge("demo --out out --subjects 8 --res 16 --epochs 1 --quiet", dir_);
-  EXPECT_EQ(again.code, 0) << again.err;
-  EXPECT_TRUE(std::filesystem::exists(dir_ / "out/head/preview.png"));
+  const std::string html = test::slurp(dir_ / "out/index.html");
+  EXPECT_NE(html.find("SYNTHETIC"), std::string::npos);
+  EXPECT_NE(html.find("heads/head2/head.glb"), std::string::npos);
   // A non-empty folder the demo did not make is refused, and left as it was.
   std::filesystem::create_directories(dir_ / "mine");
   std::ofstream(dir_ / "mine" / "notes.txt") << "keep me";
@@ -30,6 +36,7 @@ TEST_F(DemoCli, RunsSynthPrepareTrainAndGenerate) {
   EXPECT_EQ(refused.code, 1);
   EXPECT_NE(refused.err.find("exists and is not empty"), std::string::npos) << refused.err;
   EXPECT_TRUE(std::filesystem::exists(dir_ / "mine" / "notes.txt"));
+  EXPECT_EQ(test::run_headforge("demo --out other --res 32 --quiet", dir_).code, 1);
 }
 
 }  // namespace
