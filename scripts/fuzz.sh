@@ -21,7 +21,9 @@ done
 out="$root/build-fuzz"
 if [ "$build" = 1 ]; then
   bash "$root/scripts/setup.sh" --fuzz --no-build
-  CC=clang CXX=clang++ cmake -S "$root" -B "$out" -DCMAKE_BUILD_TYPE=Release -DHEADFORGE_FUZZ=ON >/dev/null
+  launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  CC=clang CXX=clang++ cmake -S "$root" -B "$out" -DCMAKE_BUILD_TYPE=Release -DHEADFORGE_FUZZ=ON "${launcher[@]}" >/dev/null
   cmake --build "$out" --target fuzz_all -j "$(nproc 2>/dev/null || echo 2)"
 fi
 mkdir -p "$out/findings"

@@ -201,6 +201,12 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
   expect_error([&] { read_mesh(write_text("g.ply", "\x7f\x45garbage bytes \x01\x02\x03\n")); },
                {"g.ply", "cannot read it as a mesh"});
   expect_error([&] { read_mesh(write_text("g.obj", "\x01\x02 nothing here\n")); }, {"g.obj", "no faces"});
+  // fuzz_mesh's first finding: OpenMesh looped for ever on a PLY header whose end_header line was spoilt.
+  expect_error([&] {
+    read_mesh(write_text("noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                      "\xff\xff" "d_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+  }, {"noend.ply", "no 'end_header' line"});
   expect_error([&] { read_mesh(write_text("v.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 2\nf 1 2 3\n")); },
                {"v.obj", "declares 4 vertices and 1 faces, OpenMesh built 3 and 1", "could not parse"});
   // Three triangles on one edge: OpenMesh would duplicate vertices to add the third.

@@ -132,6 +132,8 @@ std::mutex& openmesh_mutex() {
   return m;
 }
 
+constexpr int kMaxPlyHeaderLines = 1000;
+
 struct ElementCounts {
   int64_t vertices = 0, faces = 0;
 };
@@ -154,17 +156,26 @@ ElementCounts count_elements(const fs::path& path, bool obj) {
     return n;
   }
   // PLY: the ASCII header lists "element vertex N" and "element face N".
-  for (int lines = 0; std::getline(in, line) && lines < 1000; ++lines) {
+  bool ended = false, magic = false;
+  for (int lines = 0; std::getline(in, line) && lines < kMaxPlyHeaderLines; ++lines) {
     std::istringstream ls(line);
     std::string word, name;
     int64_t count = 0;
     ls >> word;
-    if (word == "end_header") break;
+    if (lines == 0) magic = word == "ply";
+    if (word == "end_header") {
+      ended = true;
+      break;
+    }
     if (word == "element" && ls >> name >> count) {
       if (name == "vertex") n.vertices = count;
       else if (name == "face") n.faces = count;
     }
   }
+  // OpenMesh's PLY reader loops for ever on a header without its end (found by fuzz_mesh); without the "ply" magic
+  // it refuses the file itself.
+  HF_CHECK(ended || !magic, "read_mesh: ", quoted(path), ": the PLY header has no 'end_header' line in its first ",
+           kMaxPlyHeaderLines, " lines");
   return n;
 }
 
