@@ -27,6 +27,10 @@ if [ "$build" = 1 ]; then
   cmake --build "$out" --target fuzz_all -j "$(nproc 2>/dev/null || echo 2)"
 fi
 mkdir -p "$out/findings"
+# The loaders run on one thread; an OpenMP pool per process only costs start-up time (30 times fewer executions/s).
+export OMP_NUM_THREADS=1
+# The tests' suppressions: OpenMesh, OpenImageIO and the OpenMP runtime keep allocations they never free, per process.
+export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp"
 status=0
 for target in config manifest mesh checkpoint; do
   [ -z "$only" ] || [ "$only" = "$target" ] || continue
@@ -34,13 +38,15 @@ for target in config manifest mesh checkpoint; do
   log="$out/fuzz_$target.log"
   echo "fuzz_$target: $runs runs from fuzz/corpus/$target ($(uptime | sed 's/.*load/load/'))"
   # -timeout: one input may take 10 s (a slow input is a finding too); -rss_limit_mb: 2 GiB.
+  t0=$SECONDS
   if "$out/fuzz/fuzz_$target" -runs="$runs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
        -artifact_prefix="$out/findings/$target-" "$scratch" "$root/fuzz/corpus/$target" >"$log" 2>&1; then
     grep -E '^Done [0-9]+ runs' "$log" || tail -3 "$log"
   else
     echo "fuzz_$target: FAILED, see $log"; tail -30 "$log"; status=1
   fi
-  grep -E 'stat::number_of_executed_units|stat::peak_rss_mb' "$log" || true
+  grep -E 'stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb' "$log" || true
+  echo "fuzz_$target: $((SECONDS - t0)) s wall ($(uptime | sed 's/.*load/load/'))"
   rm -rf "$scratch"
 done
 exit "$status"

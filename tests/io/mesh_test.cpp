@@ -216,7 +216,14 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
   expect_error([&] { read_mesh(write_text("nm.obj", fan)); },
                {"nm.obj", "declares 5 vertices and 3 faces, OpenMesh built 8 and 3", "non-manifold", "complex edge"});
   expect_error([&] { read_mesh(write_text("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")); },
-               {"bad.obj", "declares 3 vertices and 1 faces, OpenMesh built 3 and 0", "dropped", "invalid vertex"});
+               {"bad.obj", "line 4: face corner '9' does not name one of the 3 vertices read before it"});
+  // fuzz_mesh found OpenMesh writing a corner's UV out of bounds for a vertex that does not exist (ASan: heap overflow,
+  // or SEGV); the face is refused before OpenMesh reads the file.
+  expect_error([&] { read_mesh(write_text("uvbad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 9/1\n")); },
+               {"uvbad.obj", "line 6: face corner '9/1' does not name one of the 3 vertices"});
+  expect_error([&] { read_mesh(write_text("uvnone.obj", "v 0 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 -1/1\n")); },
+               {"uvnone.obj", "line 4: face corner '1/1' does not name one of the 0 vertices",
+                "1 vertex lines before it could not be parsed"});
   expect_error([&] { read_mesh(write_text("rep.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n")); }, {"rep.obj"});
   const std::string out = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();

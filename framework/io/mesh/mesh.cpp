@@ -138,6 +138,31 @@ struct ElementCounts {
   int64_t vertices = 0, faces = 0;
 };
 
+// OpenMesh's OBJ reader sets a face corner's UV on the vertex it names before checking that the vertex exists: an
+// index beyond the vertices read so far wrote out of bounds (found by fuzz_mesh). Each corner's vertex index
+// (v, v/vt, v/vt/vn, v//vn; negative counts back) must name one of the `vertices` parsed before the line (of
+// `vertex_lines` vertex lines).
+void check_obj_face(const fs::path& path, const std::string& corners, int64_t number, int64_t vertices,
+                    int64_t vertex_lines) {
+  std::istringstream ls(corners);
+  std::string corner;
+  while (ls >> corner) {
+    const std::string index = corner.substr(0, corner.find('/'));
+    int64_t v = 0;
+    const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), v);
+    const bool number_ok = ec == std::errc() && end == index.data() + index.size() && !index.empty();
+    if (number_ok && v < 0) v += vertices + 1;
+    if (number_ok && v >= 1 && v <= vertices) continue;
+    const std::string unparsed =
+        vertex_lines > vertices
+            ? detail::concat(" (", vertex_lines - vertices, " vertex lines before it could not be parsed: a coordinate "
+                             "that is not a finite number (nan, inf, text) or missing)")
+            : std::string();
+    HF_FAIL("read_mesh: ", quoted(path), ": line ", number, ": face corner '", corner, "' does not name one of the ",
+            vertices, " vertices read before it", unparsed);
+  }
+}
+
 // How many vertices and faces the file declares, to catch what OpenMesh did silently (duplicated or dropped).
 ElementCounts count_elements(const fs::path& path, bool obj) {
   std::ifstream in(path, std::ios::binary);
@@ -145,13 +170,21 @@ ElementCounts count_elements(const fs::path& path, bool obj) {
   ElementCounts n;
   std::string line;
   if (obj) {
-    while (std::getline(in, line)) {
+    int64_t parsed = 0;  // vertex lines OpenMesh reads (three numbers); face indices count these
+    for (int64_t number = 1; std::getline(in, line); ++number) {
       size_t i = line.find_first_not_of(" \t");
       if (i == std::string::npos || i + 1 >= line.size()) continue;
       const char k = line[i], sep = line[i + 1];
       if (sep != ' ' && sep != '\t') continue;
-      if (k == 'v') ++n.vertices;
-      else if (k == 'f') ++n.faces;
+      if (k == 'v') {
+        ++n.vertices;
+        std::istringstream ls(line.substr(i + 2));
+        float x, y, z;
+        if (ls >> x >> y >> z) ++parsed;
+      } else if (k == 'f') {
+        ++n.faces;
+        check_obj_face(path, line.substr(i + 2), number, parsed, n.vertices);
+      }
     }
     return n;
   }
