@@ -207,6 +207,11 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
                                       "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
                                       "\xff\xff" "d_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
   }, {"noend.ply", "no 'end_header' line"});
+  // ... and on an element count that is not a number.
+  expect_error([&] {
+    read_mesh(write_text("count.ply", "ply\nformat ascii 1.0\nelement vertex t uchar int vertex_indices\nend_header\n"
+                                      "0 0 0\n"));
+  }, {"count.ply", "line 3 of the PLY header is not 'element NAME COUNT'"});
   expect_error([&] { read_mesh(write_text("v.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 2\nf 1 2 3\n")); },
                {"v.obj", "declares 4 vertices and 1 faces, OpenMesh built 3 and 1", "could not parse"});
   // Three triangles on one edge: OpenMesh would duplicate vertices to add the third.

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <system_error>
 #include <unordered_map>
@@ -163,6 +164,28 @@ void check_obj_face(const fs::path& path, const std::string& corners, int64_t nu
   }
 }
 
+// OpenMesh's PLY reader loops for ever on a header line it cannot parse (an element count that is not a number, found
+// by fuzz_mesh): each line must be one of PLY's, with counts and types it reads.
+void check_ply_header_line(const fs::path& path, const std::string& line, int number) {
+  static const std::set<std::string> types = {"char",  "uchar",  "short",   "ushort",  "int",     "uint",
+                                              "float", "double", "int8",    "uint8",   "int16",   "uint16",
+                                              "int32", "uint32", "float32", "float64"};
+  std::istringstream ls(line);
+  std::string word, a, b, c, rest;
+  ls >> word;
+  bool ok = word == "format" || word == "comment" || word == "obj_info";
+  if (word == "element") {
+    int64_t count = -1;
+    ok = ls >> a >> count && count >= 0 && !(ls >> rest);
+  } else if (word == "property") {
+    ok = static_cast<bool>(ls >> a >> b);
+    if (ok && a == "list") ok = ls >> c && types.count(b) && types.count(c) && !(ls >> rest);
+    else ok = ok && types.count(a) && !(ls >> rest);
+  }
+  HF_CHECK(ok, "read_mesh: ", quoted(path), ": line ", number, " of the PLY header is not 'element NAME COUNT', "
+           "'property TYPE NAME', 'property list TYPE TYPE NAME', 'format', 'comment' or 'end_header'");
+}
+
 // How many vertices and faces the file declares, to catch what OpenMesh did silently (duplicated or dropped).
 ElementCounts count_elements(const fs::path& path, bool obj) {
   std::ifstream in(path, std::ios::binary);
@@ -195,11 +218,16 @@ ElementCounts count_elements(const fs::path& path, bool obj) {
     std::string word, name;
     int64_t count = 0;
     ls >> word;
-    if (lines == 0) magic = word == "ply";
+    if (lines == 0) {
+      magic = word == "ply";
+      if (!magic) break;  // OpenMesh refuses it
+      continue;
+    }
     if (word == "end_header") {
       ended = true;
       break;
     }
+    check_ply_header_line(path, line, lines + 1);
     if (word == "element" && ls >> name >> count) {
       if (name == "vertex") n.vertices = count;
       else if (name == "face") n.faces = count;
