@@ -201,17 +201,24 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
   expect_error([&] { read_mesh(write_text("g.ply", "\x7f\x45garbage bytes \x01\x02\x03\n")); },
                {"g.ply", "cannot read it as a mesh"});
   expect_error([&] { read_mesh(write_text("g.obj", "\x01\x02 nothing here\n")); }, {"g.obj", "no faces"});
-  // fuzz_mesh's first finding: OpenMesh looped for ever on a PLY header whose end_header line was spoilt.
+  // fuzz_mesh's first finding: OpenMesh looped for ever on a PLY header without its end_header line.
   expect_error([&] {
     read_mesh(write_text("noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
-                                      "\xff\xff" "d_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+                                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"));
   }, {"noend.ply", "no 'end_header' line"});
+  expect_error([&] {
+    read_mesh(write_text("spoilt.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                       "\xff\xff" "d_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+  }, {"spoilt.ply", "line 5 of the PLY header is not"});
   // ... and on an element count that is not a number.
   expect_error([&] {
     read_mesh(write_text("count.ply", "ply\nformat ascii 1.0\nelement vertex t uchar int vertex_indices\nend_header\n"
                                       "0 0 0\n"));
   }, {"count.ply", "line 3 of the PLY header is not 'element NAME COUNT'"});
+  expect_error([&] {
+    read_mesh(write_text("format.ply",
+                         "ply\nformat asc\x01ii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n"));
+  }, {"format.ply", "line 2 of the PLY header"});
   expect_error([&] { read_mesh(write_text("v.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 2\nf 1 2 3\n")); },
                {"v.obj", "declares 4 vertices and 1 faces, OpenMesh built 3 and 1", "could not parse"});
   // Three triangles on one edge: OpenMesh would duplicate vertices to add the third.
@@ -224,7 +231,8 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
                {"bad.obj", "line 4: face corner '9' does not name one of the 3 vertices read before it"});
   // fuzz_mesh found OpenMesh writing a corner's UV out of bounds for a vertex that does not exist (ASan: heap overflow,
   // or SEGV); the face is refused before OpenMesh reads the file.
-  expect_error([&] { read_mesh(write_text("uvbad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 9/1\n")); },
+  expect_error(
+      [&] { read_mesh(write_text("uvbad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 9/1\n")); },
                {"uvbad.obj", "line 6: face corner '9/1' does not name one of the 3 vertices"});
   expect_error([&] { read_mesh(write_text("uvnone.obj", "v 0 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 -1/1\n")); },
                {"uvnone.obj", "line 4: face corner '1/1' does not name one of the 0 vertices",

@@ -173,8 +173,11 @@ void check_ply_header_line(const fs::path& path, const std::string& line, int nu
   std::istringstream ls(line);
   std::string word, a, b, c, rest;
   ls >> word;
-  bool ok = word == "format" || word == "comment" || word == "obj_info";
-  if (word == "element") {
+  bool ok = word == "comment" || word == "obj_info";
+  if (word == "format") {  // a format OpenMesh does not know made it loop for ever too
+    ok = ls >> a >> b && (a == "ascii" || a == "binary_little_endian" || a == "binary_big_endian") && b == "1.0" &&
+         !(ls >> rest);
+  } else if (word == "element") {
     int64_t count = -1;
     ok = ls >> a >> count && count >= 0 && !(ls >> rest);
   } else if (word == "property") {
@@ -183,7 +186,8 @@ void check_ply_header_line(const fs::path& path, const std::string& line, int nu
     else ok = ok && types.count(a) && !(ls >> rest);
   }
   HF_CHECK(ok, "read_mesh: ", quoted(path), ": line ", number, " of the PLY header is not 'element NAME COUNT', "
-           "'property TYPE NAME', 'property list TYPE TYPE NAME', 'format', 'comment' or 'end_header'");
+           "'property TYPE NAME', 'property list TYPE TYPE NAME', "
+           "'format ascii|binary_little_endian|binary_big_endian 1.0', 'comment' or 'end_header'");
 }
 
 // How many vertices and faces the file declares, to catch what OpenMesh did silently (duplicated or dropped).
