@@ -236,7 +236,7 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
                {"uvbad.obj", "line 6: face corner '9/1' does not name one of the 3 vertices"});
   expect_error([&] { read_mesh(write_text("uvnone.obj", "v 0 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 -1/1\n")); },
                {"uvnone.obj", "line 4: face corner '1/1' does not name one of the 0 vertices",
-                "1 vertex lines before it could not be parsed"});
+                "OpenMesh could not parse 1 vertex lines before it"});
   expect_error([&] { read_mesh(write_text("rep.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n")); }, {"rep.obj"});
   const std::string out = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();

@@ -156,8 +156,8 @@ void check_obj_face(const fs::path& path, const std::string& corners, int64_t nu
     if (number_ok && v >= 1 && v <= vertices) continue;
     const std::string unparsed =
         vertex_lines > vertices
-            ? detail::concat(" (", vertex_lines - vertices, " vertex lines before it could not be parsed: a coordinate "
-                             "that is not a finite number (nan, inf, text) or missing)")
+            ? detail::concat(" (OpenMesh could not parse ", vertex_lines - vertices, " vertex lines before it: a "
+                             "coordinate that is not a finite number (nan, inf, text) or missing)")
             : std::string();
     HF_FAIL("read_mesh: ", quoted(path), ": line ", number, ": face corner '", corner, "' does not name one of the ",
             vertices, " vertices read before it", unparsed);
