@@ -237,6 +237,9 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
   expect_error([&] { read_mesh(write_text("uvnone.obj", "v 0 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 -1/1\n")); },
                {"uvnone.obj", "line 4: face corner '1/1' does not name one of the 0 vertices",
                 "OpenMesh could not parse 1 vertex lines before it"});
+  // A form feed after the keyword is white space to OpenMesh too.
+  expect_error([&] { read_mesh(write_text("ff.obj", "v 0 0 0\nv 1 0 0\nvt 0 0\n  f\f1/1 2/1 3/1\n")); },
+               {"ff.obj", "line 4: face corner '3/1' does not name one of the 2 vertices"});
   expect_error([&] { read_mesh(write_text("rep.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n")); }, {"rep.obj"});
   const std::string out = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();

@@ -199,18 +199,19 @@ ElementCounts count_elements(const fs::path& path, bool obj) {
   if (obj) {
     int64_t parsed = 0;  // vertex lines OpenMesh reads (three numbers); face indices count these
     for (int64_t number = 1; std::getline(in, line); ++number) {
-      size_t i = line.find_first_not_of(" \t");
-      if (i == std::string::npos || i + 1 >= line.size()) continue;
-      const char k = line[i], sep = line[i + 1];
-      if (sep != ' ' && sep != '\t') continue;
-      if (k == 'v') {
+      // The keyword as OpenMesh reads it: the first word, after any white space (form feeds and \r included).
+      std::istringstream ls(line);
+      std::string key;
+      if (!(ls >> key)) continue;
+      if (key == "v") {
         ++n.vertices;
-        std::istringstream ls(line.substr(i + 2));
         float x, y, z;
         if (ls >> x >> y >> z) ++parsed;
-      } else if (k == 'f') {
+      } else if (key == "f") {
         ++n.faces;
-        check_obj_face(path, line.substr(i + 2), number, parsed, n.vertices);
+        std::string corners;
+        std::getline(ls, corners);
+        check_obj_face(path, corners, number, parsed, n.vertices);
       }
     }
     return n;
