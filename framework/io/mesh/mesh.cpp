@@ -182,7 +182,7 @@ void check_ply_header_line(const fs::path& path, const std::string& line, int nu
     ok = ls >> a >> count && count >= 0 && !(ls >> rest);
   } else if (word == "property") {
     ok = static_cast<bool>(ls >> a >> b);
-    if (ok && a == "list") ok = ls >> c && types.count(b) && types.count(c) && !(ls >> rest);
+    if (ok && a == "list") ok = ls >> c >> rest && types.count(b) && types.count(c) && !(ls >> rest);
     else ok = ok && types.count(a) && !(ls >> rest);
   }
   HF_CHECK(ok, "read_mesh: ", quoted(path), ": line ", number, " of the PLY header is not 'element NAME COUNT', "
