@@ -219,6 +219,9 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
     read_mesh(write_text("format.ply",
                          "ply\nformat asc\x01ii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n"));
   }, {"format.ply", "line 2 of the PLY header"});
+  expect_error([&] {
+    read_mesh(write_text("prop.ply", "ply\nformat ascii 1.0\nproperty float y\nelement vertex 1\nend_header\n0\n"));
+  }, {"prop.ply", "line 3 of the PLY header is a property before any 'element' line"});
   expect_error([&] { read_mesh(write_text("v.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 2\nf 1 2 3\n")); },
                {"v.obj", "declares 4 vertices and 1 faces, OpenMesh built 3 and 1", "could not parse"});
   // Three triangles on one edge: OpenMesh would duplicate vertices to add the third.

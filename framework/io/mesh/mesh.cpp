@@ -217,7 +217,7 @@ ElementCounts count_elements(const fs::path& path, bool obj) {
     return n;
   }
   // PLY: the ASCII header lists "element vertex N" and "element face N".
-  bool ended = false, magic = false;
+  bool ended = false, magic = false, element = false;
   for (int lines = 0; std::getline(in, line) && lines < kMaxPlyHeaderLines; ++lines) {
     std::istringstream ls(line);
     std::string word, name;
@@ -233,6 +233,10 @@ ElementCounts count_elements(const fs::path& path, bool obj) {
       break;
     }
     check_ply_header_line(path, line, lines + 1);
+    // OpenMesh's PLY reader wrote through a null element for a property before any element (fuzz_mesh: SEGV).
+    HF_CHECK(word != "property" || element, "read_mesh: ", quoted(path), ": line ", lines + 1,
+             " of the PLY header is a property before any 'element' line");
+    element = element || word == "element";
     if (word == "element" && ls >> name >> count) {
       if (name == "vertex") n.vertices = count;
       else if (name == "face") n.faces = count;
