@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <system_error>
 #include <unordered_map>
@@ -132,9 +133,62 @@ std::mutex& openmesh_mutex() {
   return m;
 }
 
+constexpr int kMaxPlyHeaderLines = 1000;
+
 struct ElementCounts {
   int64_t vertices = 0, faces = 0;
 };
+
+// OpenMesh's OBJ reader sets a face corner's UV on the vertex it names before checking that the vertex exists: an
+// index beyond the vertices read so far wrote out of bounds (found by fuzz_mesh). Each corner's vertex index
+// (v, v/vt, v/vt/vn, v//vn; negative counts back) must name one of the `vertices` parsed before the line (of
+// `vertex_lines` vertex lines).
+void check_obj_face(const fs::path& path, const std::string& corners, int64_t number, int64_t vertices,
+                    int64_t vertex_lines) {
+  std::istringstream ls(corners);
+  std::string corner;
+  while (ls >> corner) {
+    const std::string index = corner.substr(0, corner.find('/'));
+    int64_t v = 0;
+    const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), v);
+    const bool number_ok = ec == std::errc() && end == index.data() + index.size() && !index.empty();
+    if (number_ok && v < 0) v += vertices + 1;
+    if (number_ok && v >= 1 && v <= vertices) continue;
+    const std::string unparsed =
+        vertex_lines > vertices
+            ? detail::concat(" (OpenMesh could not parse ", vertex_lines - vertices, " vertex lines before it: a "
+                             "coordinate that is not a finite number (nan, inf, text) or missing)")
+            : std::string();
+    HF_FAIL("read_mesh: ", quoted(path), ": line ", number, ": face corner '", corner, "' does not name one of the ",
+            vertices, " vertices read before it", unparsed);
+  }
+}
+
+// OpenMesh's PLY reader loops for ever on a header line it cannot parse (an element count that is not a number, found
+// by fuzz_mesh): each line must be one of PLY's, with counts and types it reads.
+void check_ply_header_line(const fs::path& path, const std::string& line, int number) {
+  static const std::set<std::string> types = {"char",  "uchar",  "short",   "ushort",  "int",     "uint",
+                                              "float", "double", "int8",    "uint8",   "int16",   "uint16",
+                                              "int32", "uint32", "float32", "float64"};
+  std::istringstream ls(line);
+  std::string word, a, b, c, rest;
+  ls >> word;
+  bool ok = word == "comment" || word == "obj_info";
+  if (word == "format") {  // a format OpenMesh does not know made it loop for ever too
+    ok = ls >> a >> b && (a == "ascii" || a == "binary_little_endian" || a == "binary_big_endian") && b == "1.0" &&
+         !(ls >> rest);
+  } else if (word == "element") {
+    int64_t count = -1;
+    ok = ls >> a >> count && count >= 0 && !(ls >> rest);
+  } else if (word == "property") {
+    ok = static_cast<bool>(ls >> a >> b);
+    if (ok && a == "list") ok = ls >> c >> rest && types.count(b) && types.count(c) && !(ls >> rest);
+    else ok = ok && types.count(a) && !(ls >> rest);
+  }
+  HF_CHECK(ok, "read_mesh: ", quoted(path), ": line ", number, " of the PLY header is not 'element NAME COUNT', "
+           "'property TYPE NAME', 'property list TYPE TYPE NAME', "
+           "'format ascii|binary_little_endian|binary_big_endian 1.0', 'comment' or 'end_header'");
+}
 
 // How many vertices and faces the file declares, to catch what OpenMesh did silently (duplicated or dropped).
 ElementCounts count_elements(const fs::path& path, bool obj) {
@@ -143,28 +197,55 @@ ElementCounts count_elements(const fs::path& path, bool obj) {
   ElementCounts n;
   std::string line;
   if (obj) {
-    while (std::getline(in, line)) {
-      size_t i = line.find_first_not_of(" \t");
-      if (i == std::string::npos || i + 1 >= line.size()) continue;
-      const char k = line[i], sep = line[i + 1];
-      if (sep != ' ' && sep != '\t') continue;
-      if (k == 'v') ++n.vertices;
-      else if (k == 'f') ++n.faces;
+    int64_t parsed = 0;  // vertex lines OpenMesh reads (three numbers); face indices count these
+    for (int64_t number = 1; std::getline(in, line); ++number) {
+      // The keyword as OpenMesh reads it: the first word, after any white space (form feeds and \r included).
+      std::istringstream ls(line);
+      std::string key;
+      if (!(ls >> key)) continue;
+      if (key == "v") {
+        ++n.vertices;
+        float x, y, z;
+        if (ls >> x >> y >> z) ++parsed;
+      } else if (key == "f") {
+        ++n.faces;
+        std::string corners;
+        std::getline(ls, corners);
+        check_obj_face(path, corners, number, parsed, n.vertices);
+      }
     }
     return n;
   }
   // PLY: the ASCII header lists "element vertex N" and "element face N".
-  for (int lines = 0; std::getline(in, line) && lines < 1000; ++lines) {
+  bool ended = false, magic = false, element = false;
+  for (int lines = 0; std::getline(in, line) && lines < kMaxPlyHeaderLines; ++lines) {
     std::istringstream ls(line);
     std::string word, name;
     int64_t count = 0;
     ls >> word;
-    if (word == "end_header") break;
+    if (lines == 0) {
+      magic = word == "ply";
+      if (!magic) break;  // OpenMesh refuses it
+      continue;
+    }
+    if (word == "end_header") {
+      ended = true;
+      break;
+    }
+    check_ply_header_line(path, line, lines + 1);
+    // OpenMesh's PLY reader wrote through a null element for a property before any element (fuzz_mesh: SEGV).
+    HF_CHECK(word != "property" || element, "read_mesh: ", quoted(path), ": line ", lines + 1,
+             " of the PLY header is a property before any 'element' line");
+    element = element || word == "element";
     if (word == "element" && ls >> name >> count) {
       if (name == "vertex") n.vertices = count;
       else if (name == "face") n.faces = count;
     }
   }
+  // OpenMesh's PLY reader loops for ever on a header without its end (found by fuzz_mesh); without the "ply" magic
+  // it refuses the file itself.
+  HF_CHECK(ended || !magic, "read_mesh: ", quoted(path), ": the PLY header has no 'end_header' line in its first ",
+           kMaxPlyHeaderLines, " lines");
   return n;
 }
 
