@@ -237,10 +237,11 @@ void add_geometry_options(CLI::App* sub, EvalGeometryOptions& o, bool data_requi
 void register_eval_skin(CLI::App* eval);         // eval_skin.cpp
 void register_eval_translators(CLI::App* eval);  // eval_translators.cpp
 void register_eval_texture(CLI::App* eval);      // eval_texture.cpp
+void register_eval_superres(CLI::App* eval);     // eval_superres.cpp
 
 void register_eval(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "The paper's metrics (working: reconstruction, part-control, "
-                                              "class-samples, texture-gaps; fid, kid, nn, lip-hue, ita, features land later)");
+                                              "class-samples, texture-gaps, superres; fid, kid, nn, lip-hue, ita, features land later)");
   eval->require_subcommand(1);
 
   auto rec = std::make_shared<EvalGeometryOptions>();
@@ -278,6 +279,7 @@ void register_eval(CLI::App& app) {
   register_eval_skin(eval);
   register_eval_translators(eval);
   register_eval_texture(eval);
+  register_eval_superres(eval);
 
   for (const PendingMetric& m : kPendingMetrics) {
     CLI::App* sub = eval->add_subcommand(m.name, std::string(m.description) + " [not available yet: " + m.lands_with + "]");

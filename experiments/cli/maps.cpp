@@ -1,4 +1,4 @@
-// headforge maps normals|integrate|sobel|ica: the deterministic map tools, each wrapping the function `prepare`
+// headforge maps normals|integrate|sobel|ica: the deterministic map tools (upscale: maps_upscale.cpp), each wrapping the function `prepare`
 // uses, so the tools and the datasets agree (paper §3.4: normals from displacement by a Fast Fourier convolution;
 // spec §1.3, §1.4, §6.2): spectral_normals / frankot_chellappa (datasets/prepare/frankot_chellappa.h, mirror
 // padding), sobel_magnitude of luminance (sobel.h), Tsumura ICA (tsumura_ica.h). Any image size. Float files (EXR,
@@ -158,8 +158,8 @@ void add_out(CLI::App* sub, MapsOptions& o, bool float_only) {
 
 void register_maps(CLI::App& app) {
   auto o = std::make_shared<MapsOptions>();
-  CLI::App* maps = app.add_subcommand("maps", "Deterministic map tools: normals from displacement (FFT), integrate, "
-                                              "sobel, ica (the functions prepare uses)");
+  CLI::App* maps = app.add_subcommand("maps", "Map tools: normals from displacement (FFT), integrate, sobel, ica (the "
+                                              "functions prepare uses), upscale (super-resolution)");
   maps->require_subcommand(1);
   const std::vector<std::string> conventions{"opengl", "directx"};
 
@@ -202,6 +202,8 @@ void register_maps(CLI::App& app) {
   add_out(ica, *o, false);
   ica->add_option("--seed", o->seed, "FastICA's starting rotation");
   ica->callback([o] { run_ica(*o); });
+
+  register_maps_upscale(*maps);
 }
 
 }  // namespace hf::cli

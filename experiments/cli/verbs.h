@@ -14,6 +14,7 @@ void register_generate(CLI::App& app);
 void register_encode(CLI::App& app);
 void register_eval(CLI::App& app);
 void register_maps(CLI::App& app);
+void register_maps_upscale(CLI::App& maps);  // maps_upscale.cpp
 void register_pending(CLI::App& app);  // the verbs whose issue has not landed yet (pending.cpp)
 
 // The exit code a verb's callback asks for (main returns it; 0 unless set). Errors are thrown, not set.

@@ -6,6 +6,8 @@
 #include "framework/ops/arith.h"
 #include "framework/ops/elementwise.h"
 #include "framework/ops/kernels.h"
+#include "framework/ops/shape.h"
+#include "framework/core/error.h"
 
 namespace hf {
 
@@ -25,6 +27,17 @@ Tensor leaky_relu(const Tensor& x, double negative_slope) {
   return record("leaky_relu", {x}, y, {x}, [negative_slope](const BackwardContext& c) {
     return Tensors{where(gt(c.saved(0), 0.0), c.grad(), mul(c.grad(), negative_slope))};
   });
+}
+
+// Written with where and a broadcast product, so both gradients (x and the slopes) and their derivatives are the
+// engine's own.
+Tensor prelu(const Tensor& x, const Tensor& weight) {
+  HF_CHECK(x.defined() && x.dim() >= 2 && weight.defined() && weight.dim() == 1 &&
+               (weight.size(0) == 1 || weight.size(0) == x.size(1)),
+           "prelu: weight ", weight.describe(), " should be [1] or [C] for input ", x.describe());
+  Shape s(static_cast<size_t>(x.dim()), 1);
+  s[1] = weight.size(0);
+  return where(gt(x, 0.0), x, mul(x, reshape(weight, s)));
 }
 
 Tensor elu(const Tensor& x, double alpha) {

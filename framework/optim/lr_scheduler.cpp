@@ -1,5 +1,8 @@
 #include "framework/optim/lr_scheduler.h"
 
+#include <algorithm>
+#include <utility>
+
 #include <cmath>
 
 #include "framework/core/error.h"
@@ -47,6 +50,17 @@ StepLR::StepLR(Optimizer& optimizer, int64_t step_size, double gamma)
 
 double StepLR::lr_at(int64_t epoch) const {
   return base_lr_ * std::pow(gamma_, static_cast<double>(epoch / step_size_));
+}
+
+MultiStepLR::MultiStepLR(Optimizer& optimizer, std::vector<int64_t> milestones, double gamma)
+    : LRScheduler(optimizer), milestones_(std::move(milestones)), gamma_(gamma) {
+  HF_CHECK(std::isfinite(gamma) && gamma >= 0.0, "MultiStepLR: invalid gamma ", gamma);
+  HF_CHECK(std::is_sorted(milestones_.begin(), milestones_.end()), "MultiStepLR: milestones must be ascending");
+}
+
+double MultiStepLR::lr_at(int64_t epoch) const {
+  const auto passed = std::upper_bound(milestones_.begin(), milestones_.end(), epoch) - milestones_.begin();
+  return base_lr_ * std::pow(gamma_, static_cast<double>(passed));
 }
 
 ExponentialLR::ExponentialLR(Optimizer& optimizer, double gamma) : LRScheduler(optimizer), gamma_(gamma) {

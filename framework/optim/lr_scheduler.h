@@ -2,6 +2,7 @@
 // epoch counter saveable. The scheduler holds a reference: the optimiser must outlive it.
 #pragma once
 #include <cstdint>
+#include <vector>
 
 #include "framework/optim/optimizer.h"
 
@@ -36,6 +37,18 @@ class StepLR : public LRScheduler {
 
  private:
   int64_t step_size_;
+  double gamma_;
+};
+
+// lr = base_lr * gamma^(number of milestones <= epoch); milestones ascending (torch's MultiStepLR; Real-ESRGAN
+// counts its epochs in iterations).
+class MultiStepLR : public LRScheduler {
+ public:
+  MultiStepLR(Optimizer& optimizer, std::vector<int64_t> milestones, double gamma = 0.1);
+  double lr_at(int64_t epoch) const override;
+
+ private:
+  std::vector<int64_t> milestones_;
   double gamma_;
 };
 

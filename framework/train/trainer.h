@@ -91,6 +91,10 @@ class Trainer {
   // Called before every checkpoint is captured: a stage refreshes state derived from the model there (the
   // geometry stage's per-class latent statistics).
   virtual void before_checkpoint() {}
+  // --init: loads `ck`'s weights (model type already checked). Default: the whole model, names and shapes checked,
+  // and the EMA copy from the file's /ema (or the model's weights). A stage whose checkpoints carry optional parts
+  // (super-resolution's D) overrides it.
+  virtual void init_weights(const std::filesystem::path& file, const io::Checkpoint& ck);
 
   // hf::Error "step N: loss 'NAME' is nan" unless the (one-element) loss is finite.
   void check_loss(const std::string& name, const Tensor& loss) const;

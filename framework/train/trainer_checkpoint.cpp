@@ -64,6 +64,12 @@ bool Trainer::restore_from(const fs::path& file) {
 void Trainer::init_from(const fs::path& file) {
   io::Checkpoint ck = io::load_checkpoint(file);
   check_model_type(file, ck, opt_.model_type);
+  init_weights(file, ck);
+  log_.info(opt_.stage + ": new run " + dir_.root().string() + " initialised from the weights of " + file.string() +
+            " (step " + std::to_string(ck.step) + " there; fresh optimiser, step 0 here)");
+}
+
+void Trainer::init_weights(const fs::path& file, const io::Checkpoint& ck) {
   io::restore_module(file, "model (--init)", ck.model, model());
   if (Module* ema = ema_model()) {
     if (!ck.ema.empty())
@@ -71,8 +77,6 @@ void Trainer::init_from(const fs::path& file) {
     else
       ema->load_state_dict(model().state_dict());
   }
-  log_.info(opt_.stage + ": new run " + dir_.root().string() + " initialised from the weights of " + file.string() +
-            " (step " + std::to_string(ck.step) + " there; fresh optimiser, step 0 here)");
 }
 
 io::Checkpoint Trainer::capture() {

@@ -5,46 +5,15 @@
 // forward (batch-norm running statistics, spectral norm's u and v), all in training mode, float32 and float64.
 #include <gtest/gtest.h>
 
-#include "framework/autograd/engine.h"
-#include "framework/ops/arith.h"
-#include "framework/ops/reduce.h"
 #include "models/pix2pix/patch_discriminator.h"
 #include "models/pix2pix/unet.h"
 #include "tests/support/fixtures.h"
+#include "tests/support/module_parity.h"
 
 namespace hf::pix2pix {
 namespace {
 
-void load_fixture_state(Module& m, const test::Fixture& fx, DType dtype) {
-  StateDict dict;
-  for (const auto& [name, t] : m.state_dict())
-    dict.emplace_back(name, t.dtype() == DType::i64 ? fx.get(name) : fx.get(name, dtype));
-  m.load_state_dict(dict);  // strict: every name and shape must be the reference's
-}
-
-template <typename Forward>
-void expect_module_parity(Module& m, const test::Fixture& fx, DType dtype, const Forward& forward) {
-  const std::string tag = std::string(" (") + dtype_name(dtype) + ")";
-  const test::Tolerance tol = test::parity_tolerance(dtype);
-  load_fixture_state(m, fx, dtype);
-  const Tensor x = fx.get("x", dtype).set_requires_grad(true);
-  const std::vector<Tensor> outs = forward(x);
-  ASSERT_EQ(static_cast<int64_t>(outs.size()), fx.integer("num_outputs"));
-  Tensor objective;
-  for (size_t i = 0; i < outs.size(); ++i) {
-    test::expect_close("output " + std::to_string(i) + tag, outs[i], fx.get("out:" + std::to_string(i)), tol);
-    const Tensor term = sum(outs[i] * fx.get("g:" + std::to_string(i), dtype));
-    objective = objective.defined() ? objective + term : term;
-  }
-  Tensors inputs{x};
-  std::vector<std::string> names{"x"};
-  for (const auto& [name, t] : m.named_parameters()) inputs.push_back(t), names.push_back(name);
-  const Tensors grads = grad({objective}, inputs);
-  for (size_t i = 0; i < grads.size(); ++i)
-    test::expect_close("gradient of " + names[i] + tag, grads[i], fx.get("grad:" + names[i]), tol);
-  for (const auto& [name, t] : m.named_buffers())
-    if (fx.has("after:" + name)) test::expect_close(name + " after the forward" + tag, t, fx.get("after:" + name), tol);
-}
+using test::expect_module_parity;
 
 void unet_case(const char* fixture, int64_t in, int64_t out, UnetOptions opt) {
   const test::Fixture fx = test::Fixture::named(fixture);

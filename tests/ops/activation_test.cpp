@@ -6,6 +6,7 @@
 #include "framework/autograd/engine.h"
 #include "framework/ops/activation.h"
 #include "framework/ops/arith.h"
+#include "framework/ops/elementwise.h"
 #include "framework/ops/reduce.h"
 #include "tests/support/op_check.h"
 
@@ -104,6 +105,19 @@ TEST(Activation, Gradients) {
   // Composite, so the second derivative of each one meets a nonconstant incoming gradient.
   test::expect_gradients("tanh(sigmoid) * elu",
                          [](const Tensors& v) { return Tensors{tanh(sigmoid(v[0])) * elu(v[0])}; }, {x});
+}
+
+TEST(Activation, PreluValuesAndGradients) {
+  // torch.nn.PReLU: x where x > 0, weight[c] x elsewhere, one slope a channel (or one for all).
+  const Tensor x = Tensor::from_values({-2.0, 3.0, -1.0, 0.5}, {1, 2, 2, 1}, DType::f64);
+  expect_values(prelu(x, Tensor::from_values({0.25, 0.5}, {2}, DType::f64)), {-0.5, 3.0, -0.5, 0.5});
+  expect_values(prelu(x, Tensor::from_values({0.1}, {1}, DType::f64)), {-0.2, 3.0, -0.1, 0.5});
+  Tensor v = test::away_from_zero64({2, 3, 2, 2}, 3, 0.1, 2.0);
+  Tensor w = test::uniform64({3}, 4, 0.05, 0.5);
+  test::expect_gradients("prelu", [](const Tensors& t) { return Tensors{prelu(t[0], t[1])}; }, {v, w});
+  test::expect_gradients("prelu(x)^2 (second order through both inputs)",
+                         [](const Tensors& t) { return Tensors{square(prelu(t[0], t[1]))}; }, {v, w});
+  expect_error([&] { prelu(v, Tensor::zeros({2}, DType::f64)); }, {"prelu", "[1] or [C]"});
 }
 
 TEST(Activation, SoftplusLinearSideGradient) {

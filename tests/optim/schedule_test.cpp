@@ -37,6 +37,17 @@ TEST(LRScheduler, ExponentialLRSequence) {
   EXPECT_NEAR(sched.last_lr(), 0.0729, 1e-15);
 }
 
+TEST(LRScheduler, MultiStepLRSequence) {
+  Tensor p = Tensor::zeros({2}).set_requires_grad();
+  SGD sgd({p}, {.lr = 1.0});
+  MultiStepLR sched(sgd, {2, 5}, 0.5);
+  EXPECT_EQ(sched.lr_at(0), 1.0);
+  expect_near(lrs(sched, sgd, 6), {1.0, 0.5, 0.5, 0.5, 0.25, 0.25}, 1e-15);
+  MultiStepLR none(sgd, {}, 0.5);
+  EXPECT_EQ(none.lr_at(1000000), 1.0);
+  EXPECT_THROW(MultiStepLR(sgd, {5, 2}), Error);
+}
+
 TEST(LRScheduler, StateRestoresEpochAndLr) {
   Tensor p = Tensor::zeros({2}).set_requires_grad();
   SGD a({p}, {.lr = 1.0});
