@@ -6,6 +6,7 @@
 
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
+#include "framework/ops/arith.h"
 #include "framework/ops/elementwise.h"
 #include "framework/ops/resize_bicubic.h"
 #include "framework/ops/shape.h"

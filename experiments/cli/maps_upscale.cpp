@@ -18,6 +18,7 @@
 #include "experiments/cli/verbs.h"
 #include "framework/core/error.h"
 #include "framework/io/image/image.h"
+#include "framework/ops/arith.h"
 #include "framework/ops/concat.h"
 #include "framework/ops/shape.h"
 #include "models/superres/superres_model.h"

@@ -41,7 +41,7 @@ std::unique_ptr<SuperresTrainer> SuperresTrainer::create(const Config& cfg, trai
   superres::SuperresPairs pairs = superres::read_superres_pairs(file, cfg.get_list<std::string>("maps"), res, scale,
                                                                 cfg.get_double("degradation.blur"), 0);
   const int64_t epochs = cfg.get_int("train.epochs");
-  if (epochs > 0) options.steps = epochs * steps_per_epoch(pairs.lo.size(0), cfg.get_int("train.batch"));
+  if (epochs > 0) options.steps = epochs * stages::steps_per_epoch(pairs.lo.size(0), cfg.get_int("train.batch"));
   superres::SuperresTask task;
   task.maps = pairs.maps;
   task.map_scale = pairs.map_scale;
@@ -72,7 +72,7 @@ SuperresTrainer::SuperresTrainer(const Config& cfg, train::TrainerOptions option
       pairs_(std::move(pairs)),
       scale_(scale),
       batch_(cfg.get_int("train.batch")),
-      steps_per_epoch_(steps_per_epoch(pairs_.lo.size(0), batch_)),
+      steps_per_epoch_(stages::steps_per_epoch(pairs_.lo.size(0), batch_)),
       patch_(model->task().patch),
       l1_weight_(cfg.get_double("loss.l1_weight")),
       gan_weight_(cfg.get_double("loss.gan_weight")),

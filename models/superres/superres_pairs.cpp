@@ -7,6 +7,7 @@
 #include "datasets/dataset/map_data.h"
 #include "framework/core/error.h"
 #include "framework/io/hdf5/h5file.h"
+#include "framework/ops/arith.h"
 #include "framework/ops/concat.h"
 #include "framework/ops/index.h"
 #include "framework/ops/shape.h"

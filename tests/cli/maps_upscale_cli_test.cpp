@@ -9,6 +9,7 @@
 
 #include "framework/io/image/image.h"
 #include "framework/ops/arith.h"
+#include "framework/ops/concat.h"
 #include "framework/ops/shape.h"
 #include "models/superres/superres_model.h"
 #include "models/superres/tiled_upscale.h"

@@ -5,6 +5,7 @@
 // inputs come from /maps/8/ when the dataset has them; the figures run; bad configs are errors naming the key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "datasets/prepare/prepare.h"

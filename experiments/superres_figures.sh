@@ -1,0 +1,64 @@
+#!/bin/bash
+# Super-resolution's figures (issue 13; docs/results.md, docs/performance.md), on SYNTHETIC data and random weights:
+#  1. quality: the small config (RRDBNet 2 blocks, nf 16, gc 8, x4 16² -> 64²) trained on C of 200 synthetic subjects
+#     at 64², then PSNR / SSIM on the held-out split against bicubic (eval superres), with the tile seams at pad 10;
+#  2. speed: `maps upscale` 256 -> 1024 and 1024 -> 4096 with RRDBNet at paper size (23 blocks, nf 64, gc 32) and
+#     SRVGGNetCompact at realesr-general-x4v3's size (nf 64, 32 convs), random weights shared with PyTorch through
+#     scripts/convert_weights.py, wall time and peak memory by /usr/bin/time -v, beside bench/superres_torch.py
+#     (the same network, tile and pad), and the machine's FP32 peak (../shared/bench/torch_ref/peak_flops.cpp).
+#   bash experiments/superres_figures.sh [WORKDIR] [quality|speed|all]      (default /tmp/superres-figures, all)
+# RRDBNet's 1024 -> 4096 is ~37 TFLOP (~48 with the tiles' padding): by default it is not run, and the figures
+# extrapolate it from 256 -> 1024 by the ratio of the padded tile areas (same tile, same pad, both sides);
+# RRDB_4K_FULL=1 runs it on both sides (tens of minutes on 2 cores).
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+H="$ROOT/build/headforge"
+PY=/usr/bin/python3
+W="${1:-/tmp/superres-figures}"
+WHAT="${2:-all}"
+TILE="${TILE:-128}"
+PAD="${PAD:-10}"
+mkdir -p "$W"
+cd "$W"
+timed() {  # timed LABEL CMD...: wall time and peak RSS of CMD, with the load
+  local label="$1"
+  shift
+  echo "== $label ($(uptime | sed 's/.*load/load/'))"
+  /usr/bin/time -v "$@" 2> "$label.time" > "$label.out" || { cat "$label.time"; exit 1; }
+  cat "$label.out"
+  grep -E "Elapsed \(wall|Maximum resident" "$label.time"
+}
+
+if [ "$WHAT" = quality ] || [ "$WHAT" = all ]; then
+  [ -d scans ] || "$H" synth --subjects 200 --res 64 --seed 1 --out scans --quiet
+  [ -f data.h5 ] || "$H" prepare --scans scans --out data.h5 --res 64 --quiet
+  [ -f sr/checkpoints/latest.h5 ] || timed train "$H" train "$ROOT/configs/small/superres.yaml" data=data.h5 --out sr --quiet
+  "$H" eval superres --weights sr/checkpoints/latest.h5 --data data.h5 --split test --tile 4 --tile-pad 10
+  "$H" eval superres --weights sr/checkpoints/latest.h5 --data data.h5 --split test --tile 4 --tile-pad 40
+fi
+
+if [ "$WHAT" = speed ] || [ "$WHAT" = all ]; then
+  [ -x peak_flops ] || g++ -O3 -march=native -fopenmp -I/usr/include/eigen3 \
+    -I/usr/include/x86_64-linux-gnu/openblas-pthread "$ROOT/../shared/bench/torch_ref/peak_flops.cpp" -o peak_flops \
+    -lopenblas
+  timed peak ./peak_flops
+  for net in rrdbnet srvgg; do
+    [ -f $net.pth ] || $PY "$ROOT/bench/superres_torch.py" --net $net --size 8 --save-weights $net.pth
+    [ -f $net.h5 ] || $PY "$ROOT/scripts/convert_weights.py" --kind real-esrgan $net.pth $net.h5
+  done
+  for size in 256 1024; do  # uniform noise, 16-bit RGB
+    [ -f in$size.png ] || oiiotool --pattern noise:type=uniform:min=0:max=1 ${size}x$size 3 -d uint16 -o in$size.png
+  done
+  for net in srvgg rrdbnet; do
+    for size in 256 1024; do
+      if [ $net = rrdbnet ] && [ $size = 1024 ] && [ "${RRDB_4K_FULL:-0}" != 1 ]; then
+        echo "== rrdbnet 1024 -> 4096 skipped (RRDB_4K_FULL=1 runs it): extrapolate from 256 -> 1024 by padded tile area"
+        continue
+      fi
+      timed "hf_${net}_$size" "$H" maps upscale --weights $net.h5 --in in$size.png --out out_${net}_$size.png \
+        --tile $TILE --tile-pad $PAD
+      timed "torch_${net}_$size" env BENCH_THREADS=2 $PY "$ROOT/bench/superres_torch.py" --net $net --size $size \
+        --tile $TILE --pad $PAD --weights $net.pth
+    done
+  done
+fi
