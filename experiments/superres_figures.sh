@@ -30,17 +30,25 @@ timed() {  # timed LABEL CMD...: wall time and peak RSS of CMD, with the load
 }
 
 if [ "$WHAT" = quality ] || [ "$WHAT" = all ]; then
-  [ -d scans ] || "$H" synth --subjects 200 --res 64 --seed 1 --out scans --quiet
-  [ -f data.h5 ] || "$H" prepare --scans scans --out data.h5 --res 64 --quiet
+  if [ ! -f data.h5 ]; then  # (a link to an existing dataset made by the same two commands is taken as it is)
+    [ -d scans ] || "$H" synth --subjects 200 --res 64 --seed 1 --out scans --quiet
+    "$H" prepare --scans scans --out data.h5 --res 64 --quiet
+  fi
   [ -f sr/checkpoints/latest.h5 ] || timed train "$H" train "$ROOT/configs/small/superres.yaml" data=data.h5 --out sr --quiet
   "$H" eval superres --weights sr/checkpoints/latest.h5 --data data.h5 --split test --tile 4 --tile-pad 10
   "$H" eval superres --weights sr/checkpoints/latest.h5 --data data.h5 --split test --tile 4 --tile-pad 40
 fi
 
 if [ "$WHAT" = speed ] || [ "$WHAT" = all ]; then
-  [ -x peak_flops ] || g++ -O3 -march=native -fopenmp -I/usr/include/eigen3 \
-    -I/usr/include/x86_64-linux-gnu/openblas-pthread "$ROOT/../shared/bench/torch_ref/peak_flops.cpp" -o peak_flops \
-    -lopenblas
+  # The probe as its README builds it, its AVX-512 part compiled for that target and run only where the CPU has it
+  # (a Zen 3 VM has AVX2 only and the unguarded probe does not compile with -march=native there).
+  if [ ! -x peak_flops ]; then
+    sed -e 's/__attribute__((noinline)) float fma512/__attribute__((noinline, target("avx512f"))) float fma512/' \
+      -e 's/  add("fma_avx512_\(.\)t_gflops", fma_gflops(\(.\), true));/  if (__builtin_cpu_supports("avx512f")) add("fma_avx512_\1t_gflops", fma_gflops(\2, true));/' \
+      "$ROOT/../shared/bench/torch_ref/peak_flops.cpp" > peak_flops.cpp
+    g++ -O3 -march=native -fopenmp -I/usr/include/eigen3 -I/usr/include/x86_64-linux-gnu/openblas-pthread peak_flops.cpp \
+      -o peak_flops -lopenblas
+  fi
   timed peak ./peak_flops
   for net in rrdbnet srvgg; do
     [ -f $net.pth ] || $PY "$ROOT/bench/superres_torch.py" --net $net --size 8 --save-weights $net.pth

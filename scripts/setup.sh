@@ -31,6 +31,7 @@ packages=(
   libeigen3-dev        # tensors' GEMM and sparse products
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev     # bench/ (headforge-bench)
+  libopenblas-dev      # ../shared/bench/torch_ref/peak_flops.cpp, the FP32 peak the figures quote (experiments/superres_figures.sh)
   libcli11-dev         # the headforge CLI
   libopenimageio-dev   # framework/io/image: PNG, EXR, JPEG, TIFF reading/writing and filtered resizing
   openimageio-tools    # OpenImageIOTargets.cmake references /usr/bin/iconvert and friends

@@ -18,7 +18,7 @@ namespace {
 
 struct EvalSuperresOptions {
   std::string weights, data, split = "test";
-  int64_t tile = 16, tile_pad = 10;
+  int64_t tile = 8, tile_pad = 10;
   bool json = false;
 };
 

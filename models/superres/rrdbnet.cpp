@@ -1,6 +1,7 @@
 // RRDBNet (paper §3.5; spec §7.1; BasicSR rrdbnet_arch.py).
 #include "models/superres/rrdbnet.h"
 
+#include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
 #include "framework/nn/check_shape.h"
 #include "framework/nn/init.h"
@@ -34,6 +35,7 @@ std::shared_ptr<Conv2d> conv3(Module& m, const std::string& name, int64_t in, in
 }  // namespace
 
 ResidualDenseBlock::ResidualDenseBlock(int64_t nf, int64_t gc, Generator& gen, DType dtype) : num_feat_(nf) {
+  NoGradGuard ng;  // the in-place scaling of the initial weights
   for (int k = 0; k < 5; ++k) {
     conv_[k] = conv3(*this, "conv" + std::to_string(k + 1), nf + k * gc, k == 4 ? nf : gc, gen, dtype);
     init::kaiming_normal_(conv_[k]->weight, gen);
