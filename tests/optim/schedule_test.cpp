@@ -43,7 +43,8 @@ TEST(LRScheduler, MultiStepLRSequence) {
   MultiStepLR sched(sgd, {2, 5}, 0.5);
   EXPECT_EQ(sched.lr_at(0), 1.0);
   expect_near(lrs(sched, sgd, 6), {1.0, 0.5, 0.5, 0.5, 0.25, 0.25}, 1e-15);
-  MultiStepLR none(sgd, {}, 0.5);
+  SGD other({p}, {.lr = 1.0});
+  MultiStepLR none(other, {}, 0.5);
   EXPECT_EQ(none.lr_at(1000000), 1.0);
   EXPECT_THROW(MultiStepLR(sgd, {5, 2}), Error);
 }
