@@ -1,9 +1,9 @@
-// headforge maps normals|integrate|sobel|ica: the deterministic map tools (upscale: maps_upscale.cpp), each wrapping the function `prepare`
-// uses, so the tools and the datasets agree (paper §3.4: normals from displacement by a Fast Fourier convolution;
-// spec §1.3, §1.4, §6.2): spectral_normals / frankot_chellappa (datasets/prepare/frankot_chellappa.h, mirror
-// padding), sobel_magnitude of luminance (sobel.h), Tsumura ICA (tsumura_ica.h). Any image size. Float files (EXR,
-// float TIFF) hold raw values; PNG normals hold (n + 1) / 2. A missing or unreadable input exits 1 naming it and
-// writes nothing; a missing or bad option exits 2.
+// headforge maps normals|integrate|sobel|ica: the deterministic map tools (and upscale, maps_upscale.cpp), each
+// wrapping the function `prepare` uses, so the tools and the datasets agree (paper §3.4: normals from displacement
+// by a Fast Fourier convolution; spec §1.3, §1.4, §6.2): spectral_normals / frankot_chellappa
+// (datasets/prepare/frankot_chellappa.h, mirror padding), sobel_magnitude of luminance (sobel.h), Tsumura ICA
+// (tsumura_ica.h). Any image size. Float files (EXR, float TIFF) hold raw values; PNG normals hold (n + 1) / 2. A
+// missing or unreadable input exits 1 naming it and writes nothing; a missing or bad option exits 2.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>

@@ -52,7 +52,9 @@ Schema superres_schema() {
                         "weight of the VGG19 perceptual term; needs VGG19 weights this build cannot load yet, so any "
                         "value > 0 is an error")
             .at_least(0));
-  s.add(KeySpec::number("ema.decay", 0.999, "EMA of G: ema = decay ema + (1 - decay) G after every step").at_least(0).at_most(1));
+  s.add(KeySpec::number("ema.decay", 0.999, "EMA of G: ema = decay ema + (1 - decay) G after every step")
+            .at_least(0)
+            .at_most(1));
   s.add(KeySpec::int_list("schedule.milestones", std::vector<int64_t>{},
                           "MultiStepLR: steps at which the learning rate is multiplied by gamma (ascending)"));
   s.add(KeySpec::number("schedule.gamma", 0.5, "MultiStepLR's factor").above(0).at_most(1));

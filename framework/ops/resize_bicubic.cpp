@@ -85,7 +85,8 @@ Tensor resize_bicubic(const Tensor& x, int64_t out_h, int64_t out_w, bool antial
       const Taps& t = th[static_cast<size_t>(o)];
       for (int64_t c = 0; c < out_w; ++c) {
         double s = 0;
-        for (size_t k = 0; k < t.index.size(); ++k) s += t.weight[k] * rows[static_cast<size_t>(t.index[k] * out_w + c)];
+        for (size_t k = 0; k < t.index.size(); ++k)
+          s += t.weight[k] * rows[static_cast<size_t>(t.index[k] * out_w + c)];
         dst[o * out_w + c] = s;
       }
     }

@@ -28,7 +28,8 @@ Tensor gaussian_blur(const Tensor& x, double sigma) {
     for (int64_t y = 0; y < H; ++y)
       for (int64_t c = 0; c < W; ++c) {
         double s = 0;
-        for (int64_t i = -r; i <= r; ++i) s += k[static_cast<size_t>(i + r)] * img[y * W + std::clamp(c + i, int64_t{0}, W - 1)];
+        for (int64_t i = -r; i <= r; ++i)
+          s += k[static_cast<size_t>(i + r)] * img[y * W + std::clamp(c + i, int64_t{0}, W - 1)];
         tmp[static_cast<size_t>(y * W + c)] = s;
       }
     for (int64_t y = 0; y < H; ++y)

@@ -28,7 +28,8 @@ const OptionList<RrdbnetOptions>& rrdbnet_options() {
 
 namespace {
 
-std::shared_ptr<Conv2d> conv3(Module& m, const std::string& name, int64_t in, int64_t out, Generator& gen, DType dtype) {
+std::shared_ptr<Conv2d> conv3(Module& m, const std::string& name, int64_t in, int64_t out, Generator& gen,
+                              DType dtype) {
   return m.register_module(name, std::make_shared<Conv2d>(in, out, 3, Conv2dOptions{1, 1, true, false}, gen, dtype));
 }
 

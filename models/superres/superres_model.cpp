@@ -47,7 +47,8 @@ SuperresModel::SuperresModel(const SuperresTask& task, const GeneratorSpec& g,
   }
   auto t = register_module("task", std::make_shared<Module>());
   t->register_buffer("maps", io::text_tensor(join(task.maps, "\n")));
-  t->register_buffer("map_scale", Tensor::from_vector<double>(task.map_scale, {static_cast<int64_t>(task.maps.size())}));
+  const auto maps = static_cast<int64_t>(task.maps.size());
+  t->register_buffer("map_scale", Tensor::from_vector<double>(task.map_scale, {maps}));
   t->register_buffer("channels", io::int64_tensor({task.channels}));
   t->register_buffer("res", io::int64_tensor({task.res}));
   t->register_buffer("patch", io::int64_tensor({task.patch}));
