@@ -20,7 +20,7 @@ TEST(StageRegistry, EveryStageRegistersItselfWithHelpAndFactory) {
     EXPECT_TRUE(s->keys && s->register_components && s->create) << s->name;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"displacement", "geometry", "reflectance", "regression", "skin_tone",
-                                             "specular", "texture"}));
+                                             "specular", "superres", "texture"}));
 }
 
 TEST(StageRegistry, FillsAConfigTypeRegistry) {
@@ -34,15 +34,16 @@ TEST(StageRegistry, FillsAConfigTypeRegistry) {
   TypeRegistry all;
   train::StageRegistry::global().register_types(all);
   EXPECT_EQ(all.names("stage"), (std::vector<std::string>{"displacement", "geometry", "reflectance", "regression",
-                                                          "skin_tone", "specular", "texture"}));
-  EXPECT_EQ(all.names("model"), (std::vector<std::string>{"mlp", "part_vae", "stylegan2", "unet"}));
-  EXPECT_EQ(all.names("discriminator"), (std::vector<std::string>{"multiscale_patch"}));
+                                                          "skin_tone", "specular", "superres", "texture"}));
+  EXPECT_EQ(all.names("model"), (std::vector<std::string>{"mlp", "part_vae", "rrdbnet", "srvgg", "stylegan2", "unet"}));
+  EXPECT_EQ(all.names("discriminator"), (std::vector<std::string>{"multiscale_patch", "unet_sn"}));
 }
 
 TEST(StageRegistry, UnknownStageNamesTheRegisteredOnes) {
   test::expect_error([] { train::StageRegistry::global().at("super_resolution"); },
                      {"stage 'super_resolution'",
-                      "registered: displacement, geometry, reflectance, regression, skin_tone, specular, texture"});
+                      "registered: displacement, geometry, reflectance, regression, skin_tone, specular, superres, "
+                      "texture"});
 }
 
 TEST(StageRegistry, ANameRegisteredTwiceIsAnError) {
