@@ -235,11 +235,12 @@ void register_eval_texture(CLI::App* eval);      // eval_texture.cpp
 void register_eval_fid(CLI::App* eval);          // eval_fid.cpp
 void register_eval_nn(CLI::App* eval);           // eval_nn.cpp
 void register_eval_ita(CLI::App* eval);          // eval_ita.cpp
+void register_eval_superres(CLI::App* eval);     // eval_superres.cpp
 
 void register_eval(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "The paper's metrics (working: reconstruction, part-control, "
                                               "class-samples, texture-gaps, skin-tone, edit-effect, skin-statistics, fid, kid, "
-                                              "features, nn, ita; lip-hue lands later)");
+                                              "features, nn, ita, superres; lip-hue lands later)");
   eval->require_subcommand(1);
 
   auto rec = std::make_shared<EvalGeometryOptions>();
@@ -280,6 +281,7 @@ void register_eval(CLI::App& app) {
   register_eval_fid(eval);
   register_eval_nn(eval);
   register_eval_ita(eval);
+  register_eval_superres(eval);
 
   for (const PendingMetric& m : kPendingMetrics) {
     CLI::App* sub = eval->add_subcommand(m.name, std::string(m.description) + " [not available yet: " + m.lands_with + "]");
