@@ -10,7 +10,7 @@
 // the stored z_t, or one from stream (seed, 0) when the file has none), recorded in latent.yaml.
 // --pipeline PIPE (in place of --geometry) takes F and G from a trained pipeline and derives every other map through
 // its translators (paper Fig. 2: A = G_A(M, alpha), C = G_C(A, H), S, displacement, N), writing the head folder of
-// models/pipeline/head_folder.h (maps/, head.yaml, preview.png textured with C).
+// models/pipeline/head_folder.h (maps/, head.yaml, preview.png as the render verb draws it, head.glb).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -198,6 +198,7 @@ void run_generate(const GenerateOptions& o) {
     texture.psi = o.texture_truncation;
     texture.alpha = o.alpha;
     texture.texture_res = o.texture_res > 0 ? o.texture_res : pipe->output_resolutions().back();
+    pipe->check_texture_res(texture.texture_res);  // before any head is written
   } else {
     generator = mesh_vae::GeometryGenerator::open(o.geometry);
   }

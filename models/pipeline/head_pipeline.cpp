@@ -111,13 +111,17 @@ Tensor HeadPipeline::derive_from_reflectance(const Tensor& reflectance, DerivedM
   return reflectance;
 }
 
-DerivedMaps HeadPipeline::derive(const Tensor& melanin_map, const Tensor& detail_map, double skin_tone_alpha,
-                                 int64_t texture_res) const {
+void HeadPipeline::check_texture_res(int64_t texture_res) const {
   const std::vector<int64_t> reach = output_resolutions();
   std::vector<std::string> names;
   for (int64_t r : reach) names.push_back(std::to_string(r));
   HF_CHECK(std::find(reach.begin(), reach.end(), texture_res) != reach.end(), "--texture-res ", texture_res,
            ": the pipeline '", path_.string(), "' writes maps at ", join(names, ", "));
+}
+
+DerivedMaps HeadPipeline::derive(const Tensor& melanin_map, const Tensor& detail_map, double skin_tone_alpha,
+                                 int64_t texture_res) const {
+  check_texture_res(texture_res);
   DerivedMaps out;
   out.color_A = color_map(melanin_map, skin_tone_alpha);
   derive_from_reflectance(reflectance_map(out.color_A, detail_map), out);

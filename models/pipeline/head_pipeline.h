@@ -35,6 +35,8 @@ class HeadPipeline {
   stylegan2::LoadedTexture& texture() const { return *texture_; }
   // The texture resolutions the pipeline can write (G_C's; later stages add theirs), ascending.
   std::vector<int64_t> output_resolutions() const;
+  // hf::Error naming --texture-res and listing output_resolutions() unless `texture_res` is one of them.
+  void check_texture_res(int64_t texture_res) const;
 
   // G_A: M [3, R, R] (linear [0, 1]) and the skin-tone scalar alpha -> A [3, R, R].
   Tensor color_map(const Tensor& melanin_map, double skin_tone_alpha) const;

@@ -154,6 +154,12 @@ TEST_F(PipelineTest, GenerateWritesEveryMapAndIsDeterministic) {
   EXPECT_EQ(r.skin_tone_alpha, 1.0);
   EXPECT_EQ(r.texture_res, 32);
   EXPECT_EQ(r.pipeline_sha256, pipeline::pipeline_sha256(suite_ / "pipe"));
+  // A resolution the pipeline cannot write is named before any head is written.
+  const test::CliResult bad = headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --out '" +
+                                        (dir_ / "c").string() + "' --texture-res 128");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--texture-res 128"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c" / "mesh.obj"));
   // N is the spectral normal map of the written displacement: unit vectors.
   const pipeline::HeadMaps m = pipeline::read_head_maps(a);
   const std::vector<float> n = m.derived.normal_N.to_vector<float>();
