@@ -50,7 +50,8 @@ Tensor vertex_distances(const Tensor& a, const Tensor& b) {
   return Tensor::from_vector<double>(d, {N, V});
 }
 
-double nearest_neighbour_distance(const Tensor& queries, const Tensor& references, bool exclude_same_index) {
+std::vector<double> nearest_neighbour_distances(const Tensor& queries, const Tensor& references,
+                                                bool exclude_same_index) {
   check_vertices(queries, -1, "nearest neighbour: queries");
   check_vertices(references, queries.size(1), "nearest neighbour: references");
   const int64_t N = queries.size(0), M = references.size(0), V = queries.size(1);
@@ -62,9 +63,14 @@ double nearest_neighbour_distance(const Tensor& queries, const Tensor& reference
     for (int64_t j = 0; j < M; ++j)
       if (!(exclude_same_index && i == j)) best[i] = std::min(best[i], mesh_distance(&q[i * V * 3], &r[j * V * 3], V));
   });
+  return best;
+}
+
+double nearest_neighbour_distance(const Tensor& queries, const Tensor& references, bool exclude_same_index) {
+  const std::vector<double> best = nearest_neighbour_distances(queries, references, exclude_same_index);
   double s = 0.0;
   for (double b : best) s += b;  // summed in index order: independent of the thread count
-  return s / static_cast<double>(N);
+  return s / static_cast<double>(best.size());
 }
 
 ReconstructionReport reconstruction_error(const GeometryGenerator& g, const data::HeadTemplate& t, const Tensor& vertices,

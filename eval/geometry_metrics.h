@@ -36,6 +36,9 @@ ReconstructionReport reconstruction_error(const mesh_vae::GeometryGenerator& g, 
 // reference [M, V, 3]; returns the mean over queries. With `exclude_same_index`, query i is not compared with
 // reference i (queries and references the same set).
 double nearest_neighbour_distance(const Tensor& queries, const Tensor& references, bool exclude_same_index = false);
+// The same, per query (the distance of each query to its nearest reference), for bootstrap intervals.
+std::vector<double> nearest_neighbour_distances(const Tensor& queries, const Tensor& references,
+                                                bool exclude_same_index = false);
 
 // A per-vertex error over the template's UV atlas as a colour image float32 [3, res, res] (sRGB-encoded values):
 // a black -> purple -> orange -> yellow ramp from 0 to `max_value`, grey where no chart covers the texel.

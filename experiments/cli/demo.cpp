@@ -17,6 +17,7 @@
 #include "datasets/prepare/prepare.h"
 #include "datasets/synth/synth.h"
 #include "datasets/template/load_template.h"
+#include "experiments/cli/run_verb.h"
 #include "experiments/cli/verbs.h"
 #include "experiments/stages/pipeline_run.h"
 #include "framework/core/error.h"
@@ -65,25 +66,6 @@ class Stopwatch {
  private:
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
-
-// Runs one verb in this process, as `headforge ARGS...` would (the demo is what a user would type).
-void run_verb(const std::vector<std::string>& args) {
-  CLI::App app{"headforge"};
-  app.require_subcommand(1);
-  register_generate(app);
-  register_retone(app);
-  register_edit(app);
-  register_render(app);
-  std::vector<std::string> words{"headforge"};
-  words.insert(words.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& w : words) argv.push_back(w.data());
-  try {
-    app.parse(static_cast<int>(argv.size()), argv.data());
-  } catch (const CLI::ParseError& e) {
-    HF_FAIL("demo: headforge ", join(args, " "), ": ", e.what());
-  }
-}
 
 std::string html_escape(const std::string& s) {
   std::string out;
@@ -156,7 +138,7 @@ void run_demo(const DemoOptions& o) {
     std::vector<std::string> args{"generate", "--pipeline", pipe.string(), "--out", dir.string(),
                                   "--seed", std::to_string(o.seed + i)};
     for (const std::string& c : classes[i]) args.insert(args.end(), {"--class", c});
-    run_verb(args);
+    run_verb("demo", args);
     heads.push_back(dir);
   }
   const double t_generate = clock.lap();
@@ -167,16 +149,17 @@ void run_demo(const DemoOptions& o) {
   std::vector<fs::path> retones;
   for (const std::string& a : alphas) {
     const fs::path dir = out / "retone" / ("alpha_" + a);
-    run_verb({"retone", heads[0].string(), "--alpha", a, "--out", dir.string()});
+    run_verb("demo", {"retone", heads[0].string(), "--alpha", a, "--out", dir.string()});
     retones.push_back(dir);
   }
-  run_verb({"render", heads[0].string(), "--turntable", "4", "--size", "256", "256", "--out",
+  run_verb("demo", {"render", heads[0].string(), "--turntable", "4", "--size", "256", "256", "--out",
             (out / "turntable.png").string()});
   const data::MapData d = data::read_map_data(out / "dataset.h5", o.res, {});
   const Tensor beard = to_dtype(unsqueeze(d.masks.at("beard"), 0), DType::f32);
   io::write_image(out / "beard_mask.png", beard);
   const fs::path edited = out / "edit" / "head1_no_beard";
-  run_verb({"edit", heads[1].string(), "--erase-mask", (out / "beard_mask.png").string(), "--out", edited.string()});
+  run_verb("demo",
+           {"edit", heads[1].string(), "--erase-mask", (out / "beard_mask.png").string(), "--out", edited.string()});
   const double t_edit = clock.lap();
 
   // 6. index.html: every picture with its glTF beside it.

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     hf::cli::register_edit(app);
     hf::cli::register_render(app);
     hf::cli::register_export(app);
-    hf::cli::register_pending(app);
+    hf::cli::register_experiment(app);
     // CLI11 would answer a mistyped verb with "A subcommand is required"; name the word and the verbs instead.
     if (argc > 1 && argv[1][0] != '-') {
       std::string verbs;

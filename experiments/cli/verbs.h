@@ -19,7 +19,7 @@ void register_edit(CLI::App& app);
 void register_render(CLI::App& app);
 void register_export(CLI::App& app);
 void register_maps_upscale(CLI::App& maps);  // maps_upscale.cpp
-void register_pending(CLI::App& app);  // the verbs whose issue has not landed yet (pending.cpp)
+void register_experiment(CLI::App& app);
 
 // The exit code a verb's callback asks for (main returns it; 0 unless set). Errors are thrown, not set.
 void set_exit_code(int code);

@@ -1,0 +1,123 @@
+// `headforge experiment table1|table2|table3` (issue 15): each table end to end on a quick pipeline (2 steps a stage,
+// tiny widths, 32^2 maps), its markdown and JSON with the paper's numbers beside ours, and its bad inputs named.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "datasets/prepare/prepare.h"
+#include "experiments/stages/pipeline_run.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/expect_has.h"
+#include "tests/support/source_root.h"
+#include "tests/support/temp_dir.h"
+#include "tests/support/tiny_scan_set.h"
+
+namespace hf::stages {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kRoot = hf::test::source_root();
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+class ExperimentTest : public test::TempDirTest {
+ protected:
+  static void SetUpTestSuite() {
+    suite_ = fs::temp_directory_path() / ("hf-experiment-" + std::to_string(::getpid()));
+    fs::remove_all(suite_);
+    test::TinyScanSetOptions so;
+    so.grid = 24;
+    so.subjects = 8;
+    so.with_M = so.with_displacement = so.with_alpha = true;
+    test::write_tiny_scan_set(suite_ / "scans", so);
+    data::PrepareOptions po;
+    po.resolutions = {32};
+    data::prepare_dataset(suite_ / "scans", suite_ / "data.h5", po);
+    std::vector<std::string> o{"data=" + (suite_ / "data.h5").string(), "res=32", "train.epochs=0", "train.steps=2",
+                               "train.checkpoint_every=0", "geometry.model.cheb_k=2", "geometry.train.batch=4",
+                               "geometry.model.full_factors=[4]", "geometry.model.part_factors=[2]",
+                               "geometry.model.encoder_channels=[4]", "geometry.model.decoder_channels=[4]",
+                               "texture.model.z_dim=4", "texture.model.w_dim=8", "texture.model.mapping_layers=1",
+                               "texture.model.d_mapping_layers=1", "texture.model.channel_base=64",
+                               "texture.model.channel_max=8", "texture.train.batch=4", "model.depth=4", "model.ngf=4",
+                               "discriminator.n_layers=2", "discriminator.ndf=4", "displacement.patch=16"};
+    ASSERT_EQ(run_pipeline(kRoot / "configs/small/pipeline.yaml", o,
+                           {.out = suite_ / "pipe", .resume = "", .init = "", .log_level = "warn", .quiet = true}),
+              PipelineOutcome::finished);
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(suite_, ec);
+  }
+  static test::CliResult headforge(const std::string& args) { return test::run_headforge(args, suite_); }
+  static fs::path suite_;
+};
+
+fs::path ExperimentTest::suite_;
+
+TEST_F(ExperimentTest, Table2WritesOursBesideThePaperWithIntervals) {
+  const fs::path out = dir_ / "results";
+  const test::CliResult r = headforge("experiment table2 --config '" +
+                                      (kRoot / "configs/experiments/table2_small.yaml").string() + "' data='" +
+                                      (suite_ / "data.h5").string() + "' checkpoints.pipeline='" +
+                                      (suite_ / "pipe").string() + "' heads=3 bootstrap.samples=50 --quiet --out '" +
+                                      out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(text_of(out / "table2.json"));
+  EXPECT_EQ(j["generated_heads"], 3);
+  EXPECT_EQ(j["res"], 32);
+  EXPECT_EQ(j["training_subjects"].get<int>(), 8 - 1);  // the tiny set's split: one test subject
+  for (const char* k : {"geometry_data_data_cm", "geometry_generated_data_cm", "M_data_data", "M_generated_data"}) {
+    SCOPED_TRACE(k);
+    const double v = j[k]["value"], lo = j[k]["low"], hi = j[k]["high"];
+    EXPECT_TRUE(std::isfinite(v) && v > 0.0);
+    EXPECT_LE(lo, v + 1e-12);
+    EXPECT_GE(hi, v - 1e-12);
+    EXPECT_EQ(j[k]["samples"], 50);
+  }
+  EXPECT_EQ(j["paper"]["geometry_data_data_cm"], 0.38);
+  const std::string md = text_of(out / "table2.md");
+  EXPECT_HAS(md, "paper (private scans)");
+  EXPECT_HAS(md, "SYNTHETIC");
+  EXPECT_HAS(md, "Does the paper's finding hold");
+  EXPECT_TRUE(fs::is_regular_file(out / "table2.png"));
+  EXPECT_TRUE(fs::is_regular_file(out / "heads/ours/0002/mesh.obj"));
+}
+
+TEST_F(ExperimentTest, BadConfigsAreNamed) {
+  const std::string t2 = (kRoot / "configs/experiments/table2_small.yaml").string();
+  // The config of another table.
+  test::CliResult r = headforge("experiment table1 --config '" + t2 + "' data='" + (suite_ / "data.h5").string() +
+                                "' --out '" + (dir_ / "o").string() + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(r.err, "experiment: table2, but the verb was `experiment table1`");
+  // No dataset.
+  r = headforge("experiment table2 --config '" + t2 + "' data=no/such.h5 --out '" + (dir_ / "o").string() + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(r.err, "data: 'no/such.h5': file not found");
+  // A missing config, an unknown table, an override that is not key=value.
+  r = headforge("experiment table2 --config no/such.yaml");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(r.err, "no/such.yaml");
+  EXPECT_EQ(headforge("experiment table9 --config '" + t2 + "'").code, 2);
+  r = headforge("experiment table2 --config '" + t2 + "' heads");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(r.err, "'heads' is not a key=value override");
+  r = headforge("experiment table2 --config '" + t2 + "' heads=1 data=x");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(r.err, "heads");
+}
+
+}  // namespace
+}  // namespace hf::stages
