@@ -47,6 +47,7 @@ packages=(
   libhdf5-dev          # checkpoints (HDF5 C API)
   libssl-dev           # SHA-256 of checkpoint parameters (libcrypto)
   fonts-dejavu-core    # the font figures' labels are drawn with (OIIO render_text)
+  libceres-dev         # eval/hsv_baseline: the HSV baseline's offset fit (Table 3)
   libzip-dev           # framework/io/npy: .npz archives (pytorch-fid's statistics files)
   libtinygltf-dev      # render/export_gltf: the .glb writer (and the tests' reader)
   nodejs               # runs the Khronos glTF-Validator in the export test (scripts/validate_gltf.mjs)

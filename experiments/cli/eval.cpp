@@ -209,16 +209,6 @@ void eval_class_samples(const EvalGeometryOptions& o) {
   print(j, o.json, text.str());
 }
 
-struct PendingMetric {
-  const char* name;
-  const char* description;
-  const char* lands_with;
-};
-
-constexpr PendingMetric kPendingMetrics[] = {
-    {"lip-hue", "Lip-hue error against the HSV baseline", "a later evaluation issue"},
-};
-
 void add_geometry_options(CLI::App* sub, EvalGeometryOptions& o, bool data_required) {
   sub->add_option("--geometry", o.geometry, "The geometry model's checkpoint")->required();
   auto* data = sub->add_option("--data", o.data, "A prepared dataset (headforge prepare) on the model's template");
@@ -236,11 +226,12 @@ void register_eval_fid(CLI::App* eval);          // eval_fid.cpp
 void register_eval_nn(CLI::App* eval);           // eval_nn.cpp
 void register_eval_ita(CLI::App* eval);          // eval_ita.cpp
 void register_eval_superres(CLI::App* eval);     // eval_superres.cpp
+void register_eval_lip_hue(CLI::App* eval);      // eval_lip_hue.cpp
 
 void register_eval(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "The paper's metrics (working: reconstruction, part-control, "
                                               "class-samples, texture-gaps, skin-tone, edit-effect, skin-statistics, fid, kid, "
-                                              "features, nn, ita, superres; lip-hue lands later)");
+                                              "features, nn, ita, lip-hue, superres)");
   eval->require_subcommand(1);
 
   auto rec = std::make_shared<EvalGeometryOptions>();
@@ -282,13 +273,7 @@ void register_eval(CLI::App& app) {
   register_eval_nn(eval);
   register_eval_ita(eval);
   register_eval_superres(eval);
-
-  for (const PendingMetric& m : kPendingMetrics) {
-    CLI::App* sub = eval->add_subcommand(m.name, std::string(m.description) + " [not available yet: " + m.lands_with + "]");
-    sub->allow_extras();
-    const std::string name = m.name, lands = m.lands_with;
-    sub->callback([name, lands] { HF_FAIL("eval ", name, ": not available yet; it lands with ", lands); });
-  }
+  register_eval_lip_hue(eval);
 }
 
 }  // namespace hf::cli

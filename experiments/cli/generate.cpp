@@ -11,6 +11,9 @@
 // --pipeline PIPE (in place of --geometry) takes F and G from a trained pipeline and derives every other map through
 // its translators (paper Fig. 2: A = G_A(M, alpha), C = G_C(A, H), S, displacement, N), writing the head folder of
 // models/pipeline/head_folder.h (maps/, head.yaml, preview.png as the render verb draws it, head.glb).
+// --uv-baseline CKPT (in place of --geometry / --pipeline; exactly one of the three) writes heads of the UV-space
+// StyleGAN2 baseline (uv_baseline_heads.h): mesh.obj and maps/reflectance_C.png from one pass of its G_ema; there
+// --truncation is G's psi.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -19,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/cli/uv_baseline_heads.h"
 #include "experiments/cli/verbs.h"
 #include "framework/core/error.h"
 #include "framework/io/mesh/mesh.h"
@@ -50,6 +54,7 @@ struct GenerateOptions {
   std::string texture;
   double texture_truncation = 1.0;
   std::string pipeline;
+  std::string uv_baseline;
   double alpha = 1.0;
   int64_t texture_res = 0;
 };
@@ -249,6 +254,10 @@ void register_generate(CLI::App& app) {
                   "A trained pipeline (headforge train configs/*/pipeline.yaml --out PIPE), in place of --geometry: "
                   "every map, head.yaml and a textured preview.png");
   geometry->excludes(pipe);
+  auto* uv = sub->add_option("--uv-baseline", o->uv_baseline,
+                             "A UV-space baseline checkpoint (headforge train configs/*/uv_baseline.yaml), in place of "
+                             "--geometry / --pipeline: mesh.obj and maps/reflectance_C.png from its one generator");
+  uv->excludes(geometry)->excludes(pipe);
   sub->add_option("--alpha", o->alpha, "With --pipeline: the skin-tone scalar alpha (1: the sampled tone)")
       ->capture_default_str();
   sub->add_option("--texture-res", o->texture_res,
@@ -269,9 +278,17 @@ void register_generate(CLI::App& app) {
   sub->add_option("--texture-truncation", o->texture_truncation, "Texture truncation psi (1: none; 0: w_avg)")
       ->capture_default_str();
   texture->excludes(pipe);
+  for (const char* name : {"--texture", "--texture-truncation", "--from", "--resample-part", "--class", "--alpha",
+                           "--texture-res"})
+    uv->excludes(sub->get_option(name));
   sub->callback([o, count] {
-    if (o->geometry.empty() && o->pipeline.empty()) throw CLI::RequiredError("--geometry or --pipeline");
+    if (o->geometry.empty() && o->pipeline.empty() && o->uv_baseline.empty())
+      throw CLI::RequiredError("exactly one of --geometry, --pipeline or --uv-baseline");
     o->count_given = count->count() > 0;
+    if (!o->uv_baseline.empty())
+      return generate_uv_baseline_heads({.checkpoint = o->uv_baseline, .out = o->out, .seed = o->seed,
+                                         .count = o->count, .count_given = o->count_given,
+                                         .truncation = o->truncation, .preview = o->preview});
     run_generate(*o);
   });
 }

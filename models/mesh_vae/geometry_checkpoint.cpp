@@ -66,7 +66,9 @@ std::vector<std::array<T, N>> stored_arrays(const std::filesystem::path& f, cons
   return out;
 }
 
-data::HeadTemplate read_template(const std::filesystem::path& file, const NamedTensors& b) {
+}  // namespace
+
+data::HeadTemplate read_template_buffers(const std::filesystem::path& file, const NamedTensors& b) {
   data::HeadTemplate t;
   t.name = tensor_text(stored(file, b, "template.name"));
   t.attribution = tensor_text(stored(file, b, "template.attribution"));
@@ -89,8 +91,6 @@ data::HeadTemplate read_template(const std::filesystem::path& file, const NamedT
            data::template_hash(t), " differs from the recorded ", hash, " (a damaged file)");
   return t;
 }
-
-}  // namespace
 
 void register_arch_buffers(Module& holder, const PartVaeConfig& cfg) {
   for (const auto& [key, t] : part_vae_options().record(cfg)) holder.register_buffer(key, t);
@@ -139,7 +139,7 @@ GeometryCheckpoint read_geometry_checkpoint(const std::filesystem::path& file) {
   HF_CHECK(out.checkpoint.model_type == kGeometryModelType, "checkpoint ", file.string(), ": model type '",
            out.checkpoint.model_type, "', expected '", kGeometryModelType, "' (a checkpoint of the geometry stage)");
   const NamedTensors& b = out.checkpoint.model.buffers;
-  out.head_template = read_template(file, b);
+  out.head_template = read_template_buffers(file, b);
   out.arch = part_vae_options().from_record([&](const std::string& key) { return stored(file, b, "arch." + key); },
                                             "checkpoint " + file.string() + ": buffer 'arch.");
   const std::string lp = "labels.", sp = "latent_stats.", mean_suffix = ".mean";

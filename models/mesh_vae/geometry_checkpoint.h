@@ -33,6 +33,9 @@ inline constexpr const char* kGeometryModelType = "part_vae";
 // prefix: "arch", "template", "labels").
 void register_arch_buffers(Module& holder, const PartVaeConfig& cfg);
 void register_template_buffers(Module& holder, const data::HeadTemplate& t);
+// The template of register_template_buffers back from a checkpoint's buffers (names "template.*"), its hash checked;
+// errors name `file` (the UV baseline's checkpoint carries its template the same way).
+data::HeadTemplate read_template_buffers(const std::filesystem::path& file, const NamedTensors& buffers);
 void register_label_buffers(Module& holder, const std::vector<LabelClasses>& labels);
 // One group's statistics under `holder` ("latent_stats.<group>"): mean 0, std 1, count 0 until filled.
 struct ClassStatisticsBuffers {

@@ -13,7 +13,13 @@ namespace {
 // Holds one prefix's buffers ("arch", "geometry", "loss").
 class Buffers : public Module {};
 
-DiscriminatorOptions d_options(const StyleGan2Options& o, int64_t res, int64_t c_dim, int64_t channels) {
+const Tensor& stored(const std::filesystem::path& file, const NamedTensors& buffers, const std::string& name) {
+  return io::recorded_buffer(file, buffers, name, "texture");
+}
+
+}  // namespace
+
+DiscriminatorOptions discriminator_options(const StyleGan2Options& o, int64_t res, int64_t c_dim, int64_t channels) {
   return DiscriminatorOptions{.c_dim = o.conditioned() ? c_dim : 0,
                               .img_resolution = res,
                               .img_channels = channels,
@@ -24,19 +30,16 @@ DiscriminatorOptions d_options(const StyleGan2Options& o, int64_t res, int64_t c
                               .mbstd_group_size = o.mbstd_group};
 }
 
-const Tensor& stored(const std::filesystem::path& file, const NamedTensors& buffers, const std::string& name) {
-  return io::recorded_buffer(file, buffers, name, "texture");
-}
-
-}  // namespace
-
 TextureGan::TextureGan(const StyleGan2Options& opt, int64_t res, int64_t z_g, const std::string& geometry_sha,
                        Generator& gen, DType dtype)
     : options(opt), resolution(res), z_g_dim(opt.conditioned() ? z_g : 0) {
   G = register_module("G", std::make_shared<TextureGenerator>(opt, res, z_g_dim, gen, dtype));
-  D_M = register_module("D_M", std::make_shared<Discriminator>(d_options(opt, res, z_g_dim, 3), gen, dtype));
-  D_H = register_module("D_H", std::make_shared<Discriminator>(d_options(opt, res, z_g_dim, 1), gen, dtype));
-  D_MH = register_module("D_MH", std::make_shared<Discriminator>(d_options(opt, res, z_g_dim, 4), gen, dtype));
+  D_M = register_module("D_M",
+                        std::make_shared<Discriminator>(discriminator_options(opt, res, z_g_dim, 3), gen, dtype));
+  D_H = register_module("D_H",
+                        std::make_shared<Discriminator>(discriminator_options(opt, res, z_g_dim, 1), gen, dtype));
+  D_MH = register_module("D_MH",
+                        std::make_shared<Discriminator>(discriminator_options(opt, res, z_g_dim, 4), gen, dtype));
   auto arch = register_module("arch", std::make_shared<Buffers>());
   for (const auto& [key, t] : stylegan2_options().record(opt)) arch->register_buffer(key, t);
   arch->register_buffer("resolution", io::int64_tensor({res}));

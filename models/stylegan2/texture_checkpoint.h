@@ -19,6 +19,11 @@
 
 namespace hf::stylegan2 {
 
+// A discriminator of G's options judging `channels` channels at `res`, conditioned on c_dim numbers (0, or options
+// unconditioned: none). The texture stage's D_M, D_H, D_MH and the UV baseline's D are built here.
+DiscriminatorOptions discriminator_options(const StyleGan2Options& options, int64_t res, int64_t c_dim,
+                                           int64_t channels);
+
 // The trained model of stage `texture`: G and the three z_g-conditioned discriminators (paper §3.2).
 class TextureGan : public Module {
  public:

@@ -6,11 +6,12 @@
 
 namespace hf::stylegan2 {
 
-TextureGenerator::TextureGenerator(const StyleGan2Options& opt, int64_t res, int64_t c, Generator& gen, DType dtype)
-    : options(opt), resolution(res), c_dim(opt.conditioned() ? c : 0) {
+TextureGenerator::TextureGenerator(const StyleGan2Options& opt, int64_t res, int64_t c, Generator& gen, DType dtype,
+                                   int64_t channels)
+    : options(opt), resolution(res), c_dim(opt.conditioned() ? c : 0), img_channels(channels) {
   HF_CHECK(!opt.conditioned() || c > 0, "TextureGenerator: conditioning zg needs the z_g size, got ", c);
   // Synthesis first, as stylegan2-ada builds it, so num_ws is known to the mapping.
-  auto syn = std::make_shared<SynthesisNetwork>(opt.w_dim, res, kTextureChannels, opt.channel_base, opt.channel_max,
+  auto syn = std::make_shared<SynthesisNetwork>(opt.w_dim, res, img_channels, opt.channel_base, opt.channel_max,
                                                 gen, dtype);
   synthesis = register_module("synthesis", syn);
   mapping = register_module(

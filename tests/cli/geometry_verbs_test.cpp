@@ -368,9 +368,9 @@ TEST_F(GeometryVerbs, EvalPartControlAndClassSamplesJson) {
   ASSERT_EQ(j["classes"].size(), 4u);  // age young/old, gender female/male
   EXPECT_EQ(j["classes"][0]["label"], "age");
   EXPECT_TRUE(j["classes"][0].contains("to_nearest_other_mean_mm"));
-  r = run_headforge("eval lip-hue --json", kRoot);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_HAS(r.err, "not available yet");
+  r = run_headforge("eval lip-hue --json", kRoot);  // landed: --pipeline and --data are required
+  EXPECT_EQ(r.code, 2);
+  EXPECT_HAS(r.err, "--pipeline");
 }
 
 }  // namespace

@@ -84,8 +84,7 @@ TEST(InfoCli, ConfigAsYamlAndJson) {
 }
 
 TEST(PendingVerbs, SayWhichIssueBringsThemAndExit1) {
-  const std::pair<const char*, const char*> verbs[] = {
-      {"eval lip-hue", "evaluation"},  {"experiment table1", "evaluation"}};
+  const std::pair<const char*, const char*> verbs[] = {{"experiment table1", "evaluation"}};
   for (const auto& [verb, issue] : verbs) {
     SCOPED_TRACE(verb);
     auto r = run_headforge(std::string(verb) + " --some-arg x", kRoot);
