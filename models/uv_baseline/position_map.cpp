@@ -28,27 +28,45 @@ bool barycentric(const std::array<std::array<double, 2>, 3>& t, double px, doubl
   return true;
 }
 
+// Distance from p to the segment ab.
+double segment_distance(const std::array<double, 2>& a, const std::array<double, 2>& b, double px, double py) {
+  const double dx = b[0] - a[0], dy = b[1] - a[1], len2 = dx * dx + dy * dy;
+  const double t = len2 > 0 ? std::clamp(((px - a[0]) * dx + (py - a[1]) * dy) / len2, 0.0, 1.0) : 0.0;
+  const double ex = a[0] + t * dx - px, ey = a[1] + t * dy - py;
+  return std::sqrt(ex * ex + ey * ey);
+}
+
 // For every texel, the triangle whose affine interpolation fills it: its own, or for an uncovered texel within
-// kChartExtension of a chart the nearest covered texel's; -1 elsewhere.
-std::vector<int32_t> filling_faces(const data::UvRaster& raster) {
-  const int64_t R = raster.width, k = kChartExtension;
+// kChartExtension texels of a triangle the nearest triangle's (distance from the texel centre, in texels); -1
+// elsewhere.
+std::vector<int32_t> filling_faces(const data::UvRaster& raster, const io::TriMesh& mesh) {
+  const int64_t R = raster.width;
+  const double k = static_cast<double>(kChartExtension);
   std::vector<int32_t> out(raster.face);
-  for (int64_t r = 0; r < R; ++r)
-    for (int64_t c = 0; c < R; ++c) {
-      if (raster.face[static_cast<size_t>(r * R + c)] >= 0) continue;
-      int64_t best = std::numeric_limits<int64_t>::max();
-      for (int64_t dr = -k; dr <= k; ++dr)
-        for (int64_t dc = -k; dc <= k; ++dc) {
-          const int64_t rr = r + dr, cc = c + dc;
-          if (rr < 0 || rr >= R || cc < 0 || cc >= R) continue;
-          const int32_t f = raster.face[static_cast<size_t>(rr * R + cc)];
-          const int64_t d2 = dr * dr + dc * dc;
-          if (f >= 0 && d2 < best) {
-            best = d2;
-            out[static_cast<size_t>(r * R + c)] = f;
-          }
+  std::vector<double> best(out.size(), std::numeric_limits<double>::infinity());
+  for (int64_t f = 0; f < mesh.num_faces(); ++f) {
+    std::array<std::array<double, 2>, 3> t;
+    for (int c = 0; c < 3; ++c)
+      t[static_cast<size_t>(c)] = texel_xy(mesh.uvs[static_cast<size_t>(mesh.face_uvs[static_cast<size_t>(f)][c])], R);
+    const double x0 = std::min({t[0][0], t[1][0], t[2][0]}) - k, x1 = std::max({t[0][0], t[1][0], t[2][0]}) + k;
+    const double y0 = std::min({t[0][1], t[1][1], t[2][1]}) - k, y1 = std::max({t[0][1], t[1][1], t[2][1]}) + k;
+    const int64_t c0 = std::max<int64_t>(0, static_cast<int64_t>(std::floor(x0 - 0.5)));
+    const int64_t c1 = std::min<int64_t>(R - 1, static_cast<int64_t>(std::ceil(x1 - 0.5)));
+    const int64_t r0 = std::max<int64_t>(0, static_cast<int64_t>(std::floor(y0 - 0.5)));
+    const int64_t r1 = std::min<int64_t>(R - 1, static_cast<int64_t>(std::ceil(y1 - 0.5)));
+    for (int64_t r = r0; r <= r1; ++r)
+      for (int64_t c = c0; c <= c1; ++c) {
+        const size_t i = static_cast<size_t>(r * R + c);
+        if (raster.face[i] >= 0) continue;
+        const double px = c + 0.5, py = r + 0.5;
+        const double d = std::min({segment_distance(t[0], t[1], px, py), segment_distance(t[1], t[2], px, py),
+                                   segment_distance(t[2], t[0], px, py)});
+        if (d <= k && d < best[i]) {
+          best[i] = d;
+          out[i] = static_cast<int32_t>(f);
         }
-    }
+      }
+  }
   return out;
 }
 
@@ -76,7 +94,7 @@ Tensor position_maps(const io::TriMesh& mesh, const Tensor& vertices, const Posi
   HF_CHECK(vertices.dim() == 3 && vertices.size(1) == mesh.num_vertices() && vertices.size(2) == 3,
            "position_maps: vertices should be [N, ", mesh.num_vertices(), ", 3], got ", vertices.describe());
   const data::UvRaster raster = data::rasterize_uv(mesh, res, res);
-  const std::vector<int32_t> fill = filling_faces(raster);
+  const std::vector<int32_t> fill = filling_faces(raster, mesh);
   // Per texel: the filling triangle's corner weights at the texel centre (beyond it when extended).
   std::vector<std::array<double, 3>> weight(fill.size(), {0, 0, 0});
   for (int64_t r = 0; r < res; ++r)

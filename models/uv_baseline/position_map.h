@@ -2,9 +2,9 @@
 // rasterised into UV by the template's atlas as a 3-channel position map, normalised by a mean and scale recorded
 // with the model, and the geometry read back off a map at each template vertex's UV (bilinear; a vertex with
 // several UVs — a seam duplicate — takes the mean of its samples).
-// Charts are extended by kChartExtension texels: an uncovered texel near a chart takes the affine continuation of its
-// nearest covered texel's triangle, so a lookup at a chart-border vertex reads the chart's own geometry, not the
-// background. The bilinear lookup continues linearly past the outermost texel centres. Both keep an affine field
+// Charts are extended by kChartExtension texels: an uncovered texel centre within that distance of a triangle takes
+// the affine continuation of the nearest triangle, so a lookup at a chart-border vertex reads the chart's own
+// geometry, not the background. The bilinear lookup continues linearly past the outermost texel centres. Both keep an affine field
 // exact: a map of a mesh whose positions are affine in UV reads back its vertices to rounding.
 #pragma once
 #include <array>

@@ -147,14 +147,27 @@ TEST_F(UvBaselineStageTest, TrainsAFewStepsAndWritesTheLayout) {
   EXPECT_EQ(m.G->img_channels, 6);
   EXPECT_EQ(m.encoding.scale, t->data().encoding.scale);
   EXPECT_EQ(m.head_template.num_vertices(), 16 * 8);
-  // The real position maps read back the training subjects' vertices (the grid's bumps are smooth: within 0.1 cm).
+  // The real position maps read back the training subjects' vertices, up to the interpolation error of a 16^2 map
+  // of a piecewise-linear surface, which a finer map shrinks.
   const data::GeometryData g = data::read_geometry_data(data_);
-  const Tensor real = contiguous(slice(select(t->data().reals, 0, 0), 0, 3, 6));
-  const std::vector<float> got = uv_baseline::read_vertices(real, m.head_template.mesh, m.encoding).to_vector<float>();
-  const std::vector<float> want = contiguous(select(g.vertices, 0, t->data().train[0])).to_vector<float>();
-  double worst = 0;
-  for (size_t i = 0; i < want.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(got[i] - want[i])));
-  EXPECT_LT(worst, 0.1);
+  const Tensor want = contiguous(select(g.vertices, 0, t->data().train[0]));
+  auto readback_error = [&](const Tensor& map) {
+    const std::vector<float> got = uv_baseline::read_vertices(map, m.head_template.mesh, m.encoding).to_vector<float>();
+    const std::vector<float> w = want.to_vector<float>();
+    double mean = 0, worst = 0;
+    for (size_t i = 0; i < w.size(); i += 3) {
+      const double d = std::hypot(got[i] - w[i], got[i + 1] - w[i + 1], got[i + 2] - w[i + 2]);
+      mean += d / static_cast<double>(w.size() / 3);
+      worst = std::max(worst, d);
+    }
+    return std::pair<double, double>{mean, worst};
+  };
+  const auto at16 = readback_error(contiguous(slice(select(t->data().reals, 0, 0), 0, 3, 6)));
+  const auto at64 = readback_error(contiguous(select(
+      uv_baseline::position_maps(m.head_template.mesh, reshape(want, {1, want.size(0), 3}), m.encoding, 64), 0, 0)));
+  EXPECT_LT(at16.first, 0.1);  // measured 0.048 mean, 0.38 worst; 64^2: 0.011, 0.072
+  EXPECT_LT(at64.first, 0.5 * at16.first);
+  EXPECT_LT(at64.second, 0.5 * at16.second);
 }
 
 TEST_F(UvBaselineStageTest, ResumeIsBitExact) {
