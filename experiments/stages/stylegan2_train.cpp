@@ -46,15 +46,15 @@ void add_stylegan2_training_keys(Schema& s, const std::string& optim_help) {
   s.add(train_epochs_key());
 }
 
-void check_finite_reals(const std::string& stage, const std::filesystem::path& file, int64_t res, const Tensor& reals,
-                        const std::vector<std::string>& channel_maps) {
+void check_finite_reals(const std::string& stage, const std::filesystem::path& file, const Tensor& reals,
+                        const std::vector<std::string>& sources) {
   const Tensor r = reals.contiguous_copy();
   const float* p = r.data<float>();
   const int64_t per = r.numel() / r.size(0), plane = per / r.size(1);
   for (int64_t s = 0; s < r.size(0); ++s)
     for (int64_t i = 0; i < per; ++i)
-      HF_CHECK(std::isfinite(p[s * per + i]), stage, ": ", file.string(), ": map /maps/", res, "/",
-               channel_maps.at(static_cast<size_t>(i / plane)), " of training subject ", s, " holds ", p[s * per + i]);
+      HF_CHECK(std::isfinite(p[s * per + i]), stage, ": ", file.string(), ": ",
+               sources.at(static_cast<size_t>(i / plane)), " of training subject ", s, " holds ", p[s * per + i]);
 }
 
 StyleGan2Trainer::StyleGan2Trainer(const Config& cfg, train::TrainerOptions options, std::string stage, Tensor reals,

@@ -33,10 +33,10 @@ struct StyleGan2Critic {
 // The keys after a StyleGAN2 stage's own: optim (adam), loss.*, ema.kimg, train.epochs.
 void add_stylegan2_training_keys(Schema& s, const std::string& optim_help);
 
-// Every value of reals [N, C, R, R] finite; otherwise an error naming the stage, the file and /maps/<res>/<map> of
-// the channel (channel_maps[c]) and the training subject.
-void check_finite_reals(const std::string& stage, const std::filesystem::path& file, int64_t res, const Tensor& reals,
-                        const std::vector<std::string>& channel_maps);
+// Every value of reals [N, C, R, R] finite; otherwise an error naming the stage, the file, where channel c came from
+// in it (sources[c]: "/maps/64/M") and the training subject.
+void check_finite_reals(const std::string& stage, const std::filesystem::path& file, const Tensor& reals,
+                        const std::vector<std::string>& sources);
 
 class StyleGan2Trainer : public train::DatasetTrainer {
  public:

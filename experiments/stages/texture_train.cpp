@@ -5,8 +5,8 @@
 #include "experiments/stages/epochs.h"
 #include "experiments/stages/texture_schema.h"
 #include "framework/core/error.h"
-#include "framework/optim/adam_config.h"
 #include "framework/ops/ops.h"
+#include "framework/optim/adam_config.h"
 #include "framework/train/stage_registry.h"
 #include "models/mesh_vae/geometry_generator.h"
 
@@ -37,7 +37,8 @@ TextureData read_texture_data(const Config& cfg) {
     const Tensor both = concat({out.maps.map("M"), out.maps.map("H")}, 1);
     out.reals = (index_rows(both, out.train) * 2.0 - 1.0).contiguous_copy();
   }
-  check_finite_reals("texture", file, res, out.reals, {"M", "M", "M", "H"});
+  const std::string M = "map /maps/" + std::to_string(res) + "/M", H = "map /maps/" + std::to_string(res) + "/H";
+  check_finite_reals("texture", file, out.reals, {M, M, M, H});
   if (!model_options(cfg).conditioned()) return out;
   const std::filesystem::path geo = cfg.get_path("geometry");
   HF_CHECK(!geo.empty(), "texture: model.conditioning is zg but no geometry model is given; pass geometry=CKPT (a "

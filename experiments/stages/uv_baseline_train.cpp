@@ -47,8 +47,8 @@ UvBaselineData read_uv_baseline_data(const Config& cfg) {
     const Tensor colour = index_rows(maps.map("C"), out.train) * 2.0 - 1.0;
     out.reals = concat({colour, positions}, 1).contiguous_copy();
   }
-  check_finite_reals("uv_baseline", file, res, out.reals,
-                     {"C", "C", "C", "vertices (position map)", "vertices (position map)", "vertices (position map)"});
+  const std::string C = "map /maps/" + std::to_string(res) + "/C", V = "/vertices (its position map)";
+  check_finite_reals("uv_baseline", file, out.reals, {C, C, C, V, V, V});
   return out;
 }
 

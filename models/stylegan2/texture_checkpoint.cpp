@@ -55,7 +55,6 @@ LoadedTexture load_texture_generator(const std::filesystem::path& file) {
   const io::Checkpoint ck = io::load_checkpoint(file);
   HF_CHECK(ck.model_type == kModelType, "checkpoint ", file.string(), " holds a '", ck.model_type,
            "' model, not a texture generator (model type ", kModelType, ", stage texture)");
-  HF_CHECK(!ck.ema.empty(), "checkpoint ", file.string(), ": holds no EMA weights (G_ema), which generation uses");
   const NamedTensors& b = ck.model.buffers;
   LoadedTexture out;
   out.options = stylegan2_options().from_record(
@@ -66,14 +65,21 @@ LoadedTexture load_texture_generator(const std::filesystem::path& file) {
   out.geometry_params_sha256 = io::tensor_text(stored(file, b, "geometry.params_sha256"));
   out.params_sha256 = io::tensors_sha256(ck.model.parameters);
   out.checkpoint = file;
+  out.G = restore_ema_generator(file, ck, out.options, out.resolution, out.z_g_dim, kTextureChannels);
+  return out;
+}
+
+std::shared_ptr<TextureGenerator> restore_ema_generator(const std::filesystem::path& file, const io::Checkpoint& ck,
+                                                        const StyleGan2Options& options, int64_t resolution,
+                                                        int64_t c_dim, int64_t img_channels) {
+  HF_CHECK(!ck.ema.empty(), "checkpoint ", file.string(), ": holds no EMA weights (G_ema), which generation uses");
   Generator gen(0, 0);
-  auto g = std::make_shared<TextureGenerator>(out.options, out.resolution, out.z_g_dim, gen);
+  auto g = std::make_shared<TextureGenerator>(options, resolution, c_dim, gen, DType::f32, img_channels);
   TextureEma holder(g);
   io::restore_module(file, "ema", ck.ema, holder);
   holder.eval();
   holder.requires_grad_(false);
-  out.G = g;
-  return out;
+  return g;
 }
 
 }  // namespace hf::stylegan2

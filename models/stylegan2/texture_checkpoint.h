@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "framework/io/checkpoint/checkpoint.h"
 #include "framework/nn/module.h"
 #include "models/stylegan2/discriminator.h"
 #include "models/stylegan2/texture_generator.h"
@@ -56,5 +57,11 @@ struct LoadedTexture {
 
 // Errors name the file: not a stylegan2 checkpoint, a missing arch buffer, no EMA weights.
 LoadedTexture load_texture_generator(const std::filesystem::path& file);
+
+// G_ema of a loaded checkpoint `ck` of `file` (its /ema: the single child G), rebuilt from the recorded options, in
+// eval mode without gradients; the texture stage's and the UV baseline's loaders share it. Errors name the file.
+std::shared_ptr<TextureGenerator> restore_ema_generator(const std::filesystem::path& file, const io::Checkpoint& ck,
+                                                        const StyleGan2Options& options, int64_t resolution,
+                                                        int64_t c_dim, int64_t img_channels);
 
 }  // namespace hf::stylegan2

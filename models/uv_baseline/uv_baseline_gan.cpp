@@ -48,7 +48,6 @@ LoadedUvBaseline load_uv_baseline(const std::filesystem::path& file) {
   const io::Checkpoint ck = io::load_checkpoint(file);
   HF_CHECK(ck.model_type == kModelType, "checkpoint ", file.string(), " holds a '", ck.model_type,
            "' model, not the UV-space baseline (model type ", kModelType, ", stage uv_baseline)");
-  HF_CHECK(!ck.ema.empty(), "checkpoint ", file.string(), ": holds no EMA weights (G_ema), which generation uses");
   const NamedTensors& b = ck.model.buffers;
   LoadedUvBaseline out;
   out.options = stylegan2::stylegan2_options().from_record(
@@ -63,13 +62,7 @@ LoadedUvBaseline load_uv_baseline(const std::filesystem::path& file) {
   out.head_template = mesh_vae::read_template_buffers(file, b);
   out.params_sha256 = io::tensors_sha256(ck.model.parameters);
   out.checkpoint = file;
-  Generator gen(0, 0);
-  auto g = std::make_shared<stylegan2::TextureGenerator>(out.options, out.resolution, 0, gen, DType::f32, kChannels);
-  stylegan2::TextureEma holder(g);
-  io::restore_module(file, "ema", ck.ema, holder);
-  holder.eval();
-  holder.requires_grad_(false);
-  out.G = g;
+  out.G = stylegan2::restore_ema_generator(file, ck, out.options, out.resolution, 0, kChannels);
   return out;
 }
 
