@@ -20,7 +20,7 @@ TEST(StageRegistry, EveryStageRegistersItselfWithHelpAndFactory) {
     EXPECT_TRUE(s->keys && s->register_components && s->create) << s->name;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"displacement", "geometry", "reflectance", "regression", "skin_tone",
-                                             "specular", "superres", "texture"}));
+                                             "specular", "superres", "texture", "uv_baseline"}));
 }
 
 TEST(StageRegistry, FillsAConfigTypeRegistry) {
@@ -34,8 +34,10 @@ TEST(StageRegistry, FillsAConfigTypeRegistry) {
   TypeRegistry all;
   train::StageRegistry::global().register_types(all);
   EXPECT_EQ(all.names("stage"), (std::vector<std::string>{"displacement", "geometry", "reflectance", "regression",
-                                                          "skin_tone", "specular", "superres", "texture"}));
-  EXPECT_EQ(all.names("model"), (std::vector<std::string>{"mlp", "part_vae", "rrdbnet", "srvgg", "stylegan2", "unet"}));
+                                                          "skin_tone", "specular", "superres", "texture",
+                                                          "uv_baseline"}));
+  EXPECT_EQ(all.names("model"),
+            (std::vector<std::string>{"mlp", "part_vae", "rrdbnet", "srvgg", "stylegan2", "unet", "uv_baseline"}));
   EXPECT_EQ(all.names("discriminator"), (std::vector<std::string>{"multiscale_patch", "unet_sn"}));
 }
 
