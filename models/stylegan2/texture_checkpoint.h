@@ -13,11 +13,17 @@
 #include <memory>
 #include <string>
 
+#include "framework/io/checkpoint/checkpoint.h"
 #include "framework/nn/module.h"
 #include "models/stylegan2/discriminator.h"
 #include "models/stylegan2/texture_generator.h"
 
 namespace hf::stylegan2 {
+
+// A discriminator of G's options judging `channels` channels at `res`, conditioned on c_dim numbers (0, or options
+// unconditioned: none). The texture stage's D_M, D_H, D_MH and the UV baseline's D are built here.
+DiscriminatorOptions discriminator_options(const StyleGan2Options& options, int64_t res, int64_t c_dim,
+                                           int64_t channels);
 
 // The trained model of stage `texture`: G and the three z_g-conditioned discriminators (paper §3.2).
 class TextureGan : public Module {
@@ -51,5 +57,11 @@ struct LoadedTexture {
 
 // Errors name the file: not a stylegan2 checkpoint, a missing arch buffer, no EMA weights.
 LoadedTexture load_texture_generator(const std::filesystem::path& file);
+
+// G_ema of a loaded checkpoint `ck` of `file` (its /ema: the single child G), rebuilt from the recorded options, in
+// eval mode without gradients; the texture stage's and the UV baseline's loaders share it. Errors name the file.
+std::shared_ptr<TextureGenerator> restore_ema_generator(const std::filesystem::path& file, const io::Checkpoint& ck,
+                                                        const StyleGan2Options& options, int64_t resolution,
+                                                        int64_t c_dim, int64_t img_channels);
 
 }  // namespace hf::stylegan2

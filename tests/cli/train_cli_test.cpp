@@ -83,21 +83,6 @@ TEST(InfoCli, ConfigAsYamlAndJson) {
   EXPECT_HAS(r.err, "info: 'no/such/file' not found");
 }
 
-TEST(PendingVerbs, SayWhichIssueBringsThemAndExit1) {
-  const std::pair<const char*, const char*> verbs[] = {
-      {"eval lip-hue", "evaluation"}};
-  for (const auto& [verb, issue] : verbs) {
-    SCOPED_TRACE(verb);
-    auto r = run_headforge(std::string(verb) + " --some-arg x", kRoot);
-    EXPECT_EQ(r.code, 1);
-    EXPECT_HAS(r.err, "not available yet; it lands with");
-    EXPECT_HAS(r.err, issue);
-    auto help = run_headforge(std::string(verb) + " --help", kRoot);
-    EXPECT_EQ(help.code, 0);
-    EXPECT_HAS(help.out, "not available yet");
-  }
-}
-
 TEST(Cli, EveryVerbHasHelp) {
   auto r = run_headforge("--help", kRoot);
   EXPECT_EQ(r.code, 0);

@@ -95,6 +95,71 @@ TEST_F(ExperimentTest, Table2WritesOursBesideThePaperWithIntervals) {
   EXPECT_TRUE(fs::is_regular_file(out / "heads/ours/0002/mesh.obj"));
 }
 
+// Table 1: the un-conditioned G and the UV baseline are trained (2 steps, tiny widths), every method's heads and the
+// scans rendered by the one renderer, FIDs with random Inception weights labelled as such.
+TEST_F(ExperimentTest, Table1TrainsWhatIsMissingAndLabelsRandomInception) {
+  const fs::path out = dir_ / "results";
+  const std::string tiny = "[train.epochs=0, train.steps=2, train.checkpoint_every=0, res=32, model.z_dim=4, "
+                           "model.w_dim=8, model.mapping_layers=1, model.d_mapping_layers=1, model.channel_base=64, "
+                           "model.channel_max=8, train.batch=4]";
+  const test::CliResult r = headforge(
+      "experiment table1 --config '" + (kRoot / "configs/experiments/table1_small.yaml").string() + "' data='" +
+      (suite_ / "data.h5").string() + "' checkpoints.pipeline='" + (suite_ / "pipe").string() + "' 'train.overrides=" +
+      tiny + "' heads=3 renders.views=[front] renders.size=32 renders.real_subjects=4 bootstrap.samples=20 --quiet "
+      "--out '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(text_of(out / "table1.json"));
+  ASSERT_EQ(j["rows"].size(), 3u);
+  const char* methods[] = {"ours", "ours_unconditioned", "baseline"};
+  for (size_t k = 0; k < 3; ++k) {
+    SCOPED_TRACE(methods[k]);
+    EXPECT_EQ(j["rows"][k]["method"], methods[k]);
+    EXPECT_EQ(j["rows"][k]["renders"], 3);
+    const double fid = j["rows"][k]["fid"]["value"];
+    EXPECT_TRUE(std::isfinite(fid) && fid > 0.0);
+    EXPECT_TRUE(fs::is_regular_file(out / "renders" / methods[k] / "0000_front.png"));
+  }
+  EXPECT_EQ(j["real_renders"], 4);
+  EXPECT_EQ(j["comparable_to_published_fid"], false);
+  EXPECT_EQ(j["rows"][2]["paper_fid"], 21.28);
+  const std::string md = text_of(out / "table1.md");
+  EXPECT_HAS(md, "not comparable to published FID");
+  EXPECT_HAS(md, "paper (private scans)");
+  EXPECT_HAS(md, "ours ≤ un-conditioned ≤ baseline");
+  // The un-conditioned pipeline shares every stage but G.
+  EXPECT_TRUE(fs::is_regular_file(out / "pipeline_unconditioned/pipeline.yaml"));
+  EXPECT_TRUE(fs::is_regular_file(out / "uv_baseline/checkpoints/latest.h5"));
+}
+
+TEST_F(ExperimentTest, Table3ComparesOursWithHsvOnTheLips) {
+  const fs::path out = dir_ / "results";
+  const test::CliResult r = headforge("experiment table3 --config '" +
+                                      (kRoot / "configs/experiments/table3_small.yaml").string() + "' data='" +
+                                      (suite_ / "data.h5").string() + "' checkpoints.pipeline='" +
+                                      (suite_ / "pipe").string() + "' heads=3 bootstrap.samples=30 --quiet --out '" +
+                                      out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(text_of(out / "table3.json"));
+  for (const char* side : {"ours", "hsv"})
+    for (const char* stat : {"mean", "std"}) {
+      SCOPED_TRACE(std::string(side) + " " + stat);
+      const double v = j[side][stat]["value"];
+      EXPECT_TRUE(std::isfinite(v) && v >= 0.0 && v <= 0.5);  // a circular distance in [0, 1] is at most 0.5
+      EXPECT_LE(j[side][stat]["low"].get<double>(), v + 1e-12);
+      EXPECT_GE(j[side][stat]["high"].get<double>(), v - 1e-12);
+    }
+  EXPECT_EQ(j["paper"]["hsv"]["mean"], 0.295);
+  EXPECT_HAS(text_of(out / "table3.md"), "Does the paper's finding hold (ours below HSV)?");
+  // Two alphas are needed.
+  const test::CliResult bad = headforge("experiment table3 --config '" +
+                                        (kRoot / "configs/experiments/table3_small.yaml").string() + "' data='" +
+                                        (suite_ / "data.h5").string() + "' checkpoints.pipeline='" +
+                                        (suite_ / "pipe").string() + "' lip_hue.alphas=[1] --out '" + out.string() +
+                                        "'");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_HAS(bad.err, "lip_hue.alphas");
+}
+
 TEST_F(ExperimentTest, BadConfigsAreNamed) {
   const std::string t2 = (kRoot / "configs/experiments/table2_small.yaml").string();
   // The config of another table.
