@@ -7,6 +7,7 @@
 #include "experiments/cli/run_verb.h"
 #include "experiments/stages/pipeline_run.h"
 #include "experiments/stages/stage_options.h"
+#include "experiments/stages/stages.h"
 #include "framework/core/error.h"
 #include "framework/io/config/training.h"
 #include "framework/io/image/image.h"
@@ -113,6 +114,7 @@ fs::path TableRun::stage_checkpoint(const std::string& key, const std::string& c
   for (const std::string& o : extra) overrides.push_back(o);
   for (const std::string& o : cfg_.get_list<std::string>("train.overrides")) overrides.push_back(o);
   const fs::path config = config_path(config_key);
+  stages::register_all();  // the stages' config types, as `train` registers them
   const Config cfg = load_training_config(config, overrides);
   say("training " + key + " (" + config.string() + ") into " + dir.string());
   stages::RunFlags flags{.out = dir, .resume = "", .init = "", .log_level = "warn", .quiet = quiet_};

@@ -84,8 +84,9 @@ Tensor bar_chart(const std::string& title, const std::vector<BarGroup>& groups) 
       text(bx, y_of(std::max(b.value, b.high)) - 4, v, 11);
       // Labels on two lines below the axis when long.
       const std::string& l = b.label;
-      const size_t cut = l.size() > 12 ? l.rfind(' ', 12) : std::string::npos;
-      text(bx - 4, y_base + 18, cut == std::string::npos ? l : l.substr(0, cut), 11);
+      const size_t cut = l.size() > 10 ? l.find_last_of(" -", 10) : std::string::npos;
+      const bool dash = cut != std::string::npos && l[cut] == '-';
+      text(bx - 4, y_base + 18, cut == std::string::npos ? l : l.substr(0, cut + (dash ? 1 : 0)), 11);
       if (cut != std::string::npos) text(bx - 4, y_base + 32, l.substr(cut + 1), 11);
     }
   }
