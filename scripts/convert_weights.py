@@ -9,6 +9,10 @@ PyTorch state-dict names. One module a kind:
       Real-ESRGAN / BasicSR RRDBNet or SRVGGNetCompact -> model type rrdbnet or srvgg
       (scripts/convert_real_esrgan.py), run by `headforge maps upscale --weights OUT.h5`, fine-tuned by
       `headforge train configs/small/superres.yaml --init OUT.h5`
+  /usr/bin/python3 scripts/convert_weights.py --kind vgg19 vgg19-dcbb9e9d.pth OUT.h5
+      torchvision's VGG19 -> model type vgg19 (scripts/convert_vgg19.py; features up to conv5_4), the perceptual
+      term of stage superres: `headforge train configs/small/superres.yaml loss.perceptual_weight=1
+      loss.perceptual_vgg19=OUT.h5`
 
 Runs with Debian's python3-torch and python3-h5py (python3-torchvision for fid-inception; bash scripts/setup.sh
 --fixture-tools). Each output is written to a temporary name in its folder and renamed into place.
@@ -25,7 +29,7 @@ from convert_real_esrgan import ConversionError, convert_real_esrgan  # noqa: E4
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--kind", required=True, choices=["fid-inception", "real-esrgan"])
+    p.add_argument("--kind", required=True, choices=["fid-inception", "real-esrgan", "vgg19"])
     p.add_argument("--act", default="prelu", choices=["prelu", "relu", "leakyrelu"],
                    help="real-esrgan: SRVGGNetCompact's activation when the file holds no PReLU weights")
     p.add_argument("input", help="the PyTorch weight file (.pth)")
@@ -39,6 +43,12 @@ def main(argv=None):
         convert_fid_inception(a.input, a.output)  # prints what it wrote
         return 0
     try:
+        if a.kind == "vgg19":
+            from convert_vgg19 import convert_vgg19
+            arch = convert_vgg19(a.input, a.output)
+            print(f"convert_weights: wrote {a.output} (vgg19, width {arch['width']}, {arch['convs']} convs up to "
+                  f"conv5_4)")
+            return 0
         model_type, arch = convert_real_esrgan(a.input, a.output, a.act)
     except ConversionError as e:
         print(f"convert_weights: error: {e}", file=sys.stderr)

@@ -49,9 +49,11 @@ Schema superres_schema() {
                                                 "as Real-ESRNet)")
             .at_least(0));
   s.add(KeySpec::number("loss.perceptual_weight", 0.0,
-                        "weight of the VGG19 perceptual term; needs VGG19 weights this build cannot load yet, so any "
-                        "value > 0 is an error")
+                        "weight of the VGG19 perceptual term (Real-ESRGAN: 1; 0: none); > 0 needs loss.perceptual_vgg19")
             .at_least(0));
+  s.add(KeySpec::path("loss.perceptual_vgg19", "",
+                      "the VGG19 weights of the perceptual term: torchvision's vgg19-dcbb9e9d.pth converted by "
+                      "scripts/convert_weights.py --kind vgg19"));
   s.add(KeySpec::number("ema.decay", 0.999, "EMA of G: ema = decay ema + (1 - decay) G after every step")
             .at_least(0)
             .at_most(1));

@@ -32,9 +32,11 @@ superres::GeneratorSpec generator_spec(const Config& cfg, int64_t scale) {
 }  // namespace
 
 std::unique_ptr<SuperresTrainer> SuperresTrainer::create(const Config& cfg, train::TrainerOptions options) {
-  HF_CHECK(cfg.get_double("loss.perceptual_weight") == 0,
-           "superres: loss.perceptual_weight > 0 needs VGG19 weights, which this build cannot load yet (Real-ESRGAN's "
-           "perceptual term); set loss.perceptual_weight=0");
+  const bool perceptual = cfg.get_double("loss.perceptual_weight") > 0;
+  HF_CHECK(!perceptual || !cfg.get_path("loss.perceptual_vgg19").empty(), "superres: loss.perceptual_weight ",
+           cfg.get_double("loss.perceptual_weight"),
+           " needs VGG19 weights: give loss.perceptual_vgg19=FILE.h5, made from torchvision's vgg19-dcbb9e9d.pth by "
+           "scripts/convert_weights.py --kind vgg19 (or set loss.perceptual_weight=0)");
   const std::filesystem::path file = cfg.get_path("data");
   HF_CHECK(!file.empty(), "superres: no dataset; give data=FILE.h5 (made by headforge prepare)");
   const int64_t res = cfg.get_int("res"), scale = cfg.get_int("scale");
@@ -52,6 +54,8 @@ std::unique_ptr<SuperresTrainer> SuperresTrainer::create(const Config& cfg, trai
   const bool gan = cfg.get_double("loss.gan_weight") > 0;
   HF_CHECK(task.patch <= res && task.patch % scale == 0, "superres: patch ", task.patch,
            " must be at most res ", res, " and a multiple of scale ", scale);
+  HF_CHECK(!perceptual || task.patch >= 16, "superres: the perceptual term's VGG19 needs patches (", task.patch,
+           ") of at least 16 (conv5_4 is after four 2x2 max pools)");
   HF_CHECK(!gan || task.patch % 8 == 0, "superres: the GAN term's UNetDiscriminatorSN needs patches (", task.patch,
            ") that are multiples of 8");
   const superres::GeneratorSpec g = generator_spec(cfg, scale);
@@ -76,10 +80,13 @@ SuperresTrainer::SuperresTrainer(const Config& cfg, train::TrainerOptions option
       patch_(model->task().patch),
       l1_weight_(cfg.get_double("loss.l1_weight")),
       gan_weight_(cfg.get_double("loss.gan_weight")),
+      perceptual_weight_(cfg.get_double("loss.perceptual_weight")),
       noise_std_(cfg.get_double("degradation.noise")),
       ema_decay_(cfg.get_double("ema.decay")),
       model_(std::move(model)) {
   HF_CHECK(pairs_.lo.size(0) > 0, "superres: no training examples");
+  if (perceptual_weight_ > 0)
+    perceptual_ = std::make_unique<vgg19::PerceptualLoss>(vgg19::load_vgg19(cfg.get_path("loss.perceptual_vgg19")).net);
   Generator unused(0, 0);  // the EMA copy's initial weights are G's (EMA copies them)
   ema_holder_ = std::make_shared<superres::SuperresEma>(
       model_->spec().build(model_->task().channels, model_->task().channels, unused));
@@ -142,7 +149,11 @@ train::StepResult SuperresTrainer::train_step() {
   if (D) D->requires_grad_(false);
   const Tensor fake = G.forward(lo, &noise_);
   const Tensor l1 = losses::l1_loss(fake, hi);
-  Tensor loss_g = l1 * l1_weight_, gan;
+  Tensor loss_g = l1 * l1_weight_, gan, percep;
+  if (perceptual_) {
+    percep = (*perceptual_)(fake, hi);
+    loss_g = loss_g + percep * perceptual_weight_;
+  }
   if (D) {
     gan = losses::nonsaturating_generator_loss(D->forward(fake));
     loss_g = loss_g + gan * gan_weight_;
@@ -156,6 +167,7 @@ train::StepResult SuperresTrainer::train_step() {
 
   train::StepResult r;
   r.losses = {{"G", loss_g.item()}, {"G_l1", l1.item()}};
+  if (perceptual_) r.losses.emplace_back("G_percep", percep.item());
   if (D) {
     D->requires_grad_(true);
     const Tensor loss_d = losses::nonsaturating_discriminator_loss(D->forward(fake.detach()), D->forward(hi));

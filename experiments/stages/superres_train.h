@@ -1,5 +1,6 @@
 // Stage `superres` (paper §3.5; spec §7.2; Real-ESRGAN's finetune_realesrgan_x4plus_pairdata.yml): per step a G
-// step on L_G = l1_weight |G(lo) - hi|_1 + gan_weight softplus(-D(G(lo))) (D frozen), then, with the GAN term, a
+// step on L_G = l1_weight |G(lo) - hi|_1 + perceptual_weight P(G(lo), hi) + gan_weight softplus(-D(G(lo))) (D and
+// the VGG19 of BasicSR's perceptual loss P frozen; P only with user-given VGG19 weights), then, with the GAN term, a
 // D step on softplus(D(G(lo) detached)) + softplus(-D(hi)) (BasicSR's vanilla GAN loss is this BCE with logits);
 // Adam for each (optimisers "G" and "D"); MultiStepLR on steps; after each step the EMA of G (decay ema.decay),
 // checkpointed under /ema/parameters/G.*. The pairs are superres_pairs.h's, random crops of `patch` when > 0 and
@@ -14,6 +15,7 @@
 #include "framework/train/dataset_trainer.h"
 #include "models/superres/superres_model.h"
 #include "models/superres/superres_pairs.h"
+#include "models/vgg19/perceptual_loss.h"
 
 namespace hf::stages {
 
@@ -40,7 +42,8 @@ class SuperresTrainer : public train::DatasetTrainer {
  private:
   superres::SuperresPairs pairs_;
   int64_t scale_, batch_, steps_per_epoch_, patch_;
-  double l1_weight_, gan_weight_, noise_std_, ema_decay_;
+  double l1_weight_, gan_weight_, perceptual_weight_, noise_std_, ema_decay_;
+  std::unique_ptr<vgg19::PerceptualLoss> perceptual_;  // only when perceptual_weight_ > 0
   std::shared_ptr<superres::SuperresModel> model_;
   std::shared_ptr<superres::SuperresEma> ema_holder_;
   std::unique_ptr<EMA> ema_;

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "datasets/prepare/prepare.h"
 #include "eval/superres_metrics.h"
@@ -64,6 +66,7 @@ class SuperresStageTest : public test::TempDirTest {
   static std::string params_sha(const fs::path& ckpt) {
     return io::tensors_sha256(io::load_checkpoint(ckpt).model.parameters);
   }
+  static std::string vgg19() { return (test::fixtures_dir() / "vgg19" / "converted.h5").string(); }
   static fs::path shared_;
 };
 
@@ -129,6 +132,15 @@ TEST_F(SuperresStageTest, AFewStepsWriteTheLayoutAndResumeBitExactly) {
   }
 }
 
+// The perceptual term with user-given VGG19 weights (the width-4 fixture): steps run, G_percep is logged.
+TEST_F(SuperresStageTest, PerceptualTermRunsWithGivenVgg19Weights) {
+  auto t = trainer(config({"loss.perceptual_weight=1", "loss.perceptual_vgg19=" + vgg19(), "model.num_block=1"}), "pe");
+  EXPECT_EQ(t->run(), train::RunOutcome::finished);
+  std::ifstream stats(t->run_dir().stats());
+  const std::string text((std::istreambuf_iterator<char>(stats)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("G_percep"), std::string::npos) << text;
+}
+
 TEST_F(SuperresStageTest, InitTakesConvertedOfficialWeights) {
   const fs::path converted = test::fixtures_dir() / "superres" / "converted_rrdbnet_x4.h5";
   auto t = trainer(config(), "init", "", converted);
@@ -167,7 +179,15 @@ TEST_F(SuperresStageTest, FiguresRunOnTheTestSplit) {
 
 TEST_F(SuperresStageTest, BadConfigsAreErrors) {
   test::expect_error([&] { config({"scale=3"}); }, "scale must be 2 or 4");
-  test::expect_error([&] { trainer(config({"loss.perceptual_weight=1"}), "p"); }, {"perceptual_weight", "VGG19"});
+  test::expect_error([&] { trainer(config({"loss.perceptual_weight=1"}), "p"); },
+                     {"perceptual_weight 1", "VGG19", "loss.perceptual_vgg19", "--kind vgg19"});
+  test::expect_error([&] { trainer(config({"loss.perceptual_weight=1", "loss.perceptual_vgg19=none.h5"}), "p"); },
+                     "none.h5");
+  const std::string not_vgg = (test::fixtures_dir() / "superres" / "converted_srvgg_x4.h5").string();
+  test::expect_error([&] { trainer(config({"loss.perceptual_weight=1", "loss.perceptual_vgg19=" + not_vgg}), "p"); },
+                     {"converted_srvgg_x4.h5", "not VGG19"});
+  test::expect_error([&] { trainer(config({"loss.perceptual_weight=1", "patch=8", "loss.perceptual_vgg19=" + vgg19()}), "p"); },
+                     {"patches (8)", "at least 16"});
   test::expect_error([&] { trainer(config({"model.scale=2"}), "s"); }, {"model.scale 2", "scale 4"});
   test::expect_error([&] { trainer(config({"patch=12", "loss.gan_weight=0.1"}), "g"); }, "multiples of 8");
   test::expect_error([&] { trainer(config({"maps=[A_alpha]"}), "a"); }, "A_alpha");
