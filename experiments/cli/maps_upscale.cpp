@@ -78,7 +78,7 @@ Tensor run_chain(const std::vector<superres::LoadedSuperres>& nets, const Tensor
       shown = true;
     };
     const Tensor y = superres::tiled_upscale(G, unsqueeze(padded, 0), {.tile = o.tile, .pad = o.tile_pad}, progress);
-    x = slice(slice(select(y, 0, 0), 1, 0, H * G.scale()), 2, 0, W * G.scale()).contiguous_copy();
+    x = slice(slice(select(y, 0, 0), 1, 0, H * G.scale()), 2, 0, W * G.scale());  // a view: no second copy
   }
   if (shown) std::fprintf(stderr, "\n");
   return x;
@@ -112,7 +112,7 @@ void run_upscale(const UpscaleOptions& o) {
     } else if (net_c != 1) {
       up = slice(up, 0, 0, 1);
     }
-    out = concat({out, up}, 0).contiguous_copy();
+    out = concat({out, up}, 0);
   }
   io::ImageWriteOptions w;
   w.format = format_of(info.pixel_type);

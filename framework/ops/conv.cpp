@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "framework/autograd/grad_mode.h"
 #include "framework/autograd/node.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/shape.h"
@@ -90,13 +91,17 @@ Shape check_conv(const char* op, const Shape& x, const std::string& xd, const Sh
   return {x[0], w[0], ho, wo};
 }
 
-Tensor add_bias(const char* op, const Tensor& y, const Tensor& bias) {
-  if (!bias.defined()) return y;
+void check_bias(const char* op, const Tensor& y, const Tensor& bias) {
   const int64_t c = y.size(1);
   HF_CHECK(bias.dim() == 1 && bias.size(0) == c, op, ": bias must be [", c, "], got ", bias.describe());
   HF_CHECK(bias.dtype() == y.dtype(), op, ": dtype mismatch between bias ", bias.describe(), " and output ",
            y.describe());
-  return y + reshape(bias, {1, c, 1, 1});
+}
+
+Tensor add_bias(const char* op, const Tensor& y, const Tensor& bias) {
+  if (!bias.defined()) return y;
+  check_bias(op, y, bias);
+  return y + reshape(bias, {1, y.size(1), 1, 1});
 }
 
 }  // namespace
@@ -155,6 +160,12 @@ Tensor conv2d_weight_grad(const Tensor& x, const Tensor& gy, const Shape& weight
 // --- conv2d, conv_transpose2d -----------------------------------------------------------------------
 
 Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g) {
+  if (!GradMode::enabled() && bias.defined()) {  // inference: the bias added in place, one activation less alive
+    Tensor y = conv2d_nobias(x, weight, g);
+    check_bias("conv2d", y, bias);
+    y.add_(reshape(bias, {1, y.size(1), 1, 1}));
+    return y;
+  }
   return add_bias("conv2d", conv2d_nobias(x, weight, g), bias);
 }
 

@@ -89,9 +89,17 @@ Tensor Rrdbnet::forward(const Tensor& x, Generator*) const {
   Tensor body = feat;
   for (const auto& b : *body_) body = b->forward(body);
   feat = feat + conv_body_->forward(body);
-  feat = leaky_relu(conv_up1_->forward(resize_nearest(feat, feat.size(2) * 2, feat.size(3) * 2)), 0.2);
-  feat = leaky_relu(conv_up2_->forward(resize_nearest(feat, feat.size(2) * 2, feat.size(3) * 2)), 0.2);
-  return conv_last_->forward(leaky_relu(conv_hr_->forward(feat), 0.2));
+  body = Tensor();
+  // One op a statement from here: each 4x-resolution activation is dropped as soon as the next exists, so
+  // inference holds two of them at a time, not three or four (the graph keeps what training needs anyway).
+  for (const auto& conv : {conv_up1_, conv_up2_}) {
+    feat = resize_nearest(feat, feat.size(2) * 2, feat.size(3) * 2);
+    feat = conv->forward(feat);
+    feat = leaky_relu(feat, 0.2);
+  }
+  feat = conv_hr_->forward(feat);
+  feat = leaky_relu(feat, 0.2);
+  return conv_last_->forward(feat);
 }
 
 }  // namespace hf::superres

@@ -3,8 +3,8 @@
 // each run with `pad` more input pixels on every side (clipped at the image border), and only the block's own
 // scale x tile output pixels are kept. With a pad at least the network's receptive radius (in input pixels), the
 // result equals the untiled one up to float rounding (tested); with less, seams can show. The tiles are
-// independent and run on the thread pool (one tile a thread), so the memory beyond the output is the working set
-// of one padded tile a thread.
+// independent and run on the thread pool (one tile a thread), without a graph, so the memory beyond the output is
+// the working set of one padded tile a thread (for RRDBNet x4 at tile 128, two [64, 592, 592] activations).
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -17,6 +17,8 @@ namespace hf::superres {
 struct TileOptions {
   int64_t tile = 128;  // input pixels a side; 0: the whole image at once
   int64_t pad = 10;    // Real-ESRGAN's tile_pad
+  int64_t max_tiles = 0;  // > 0: only the first max_tiles tiles (row-major), the rest of the output unset: timing
+                          // a part of a large map (bench/superres/upscale_tiles.cpp, bench/superres_torch.py)
 };
 
 // G (eval mode) on x [N, C, H, W] float32 -> [N, C', H s, W s] float32 (s = G.scale()), without a graph.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +82,49 @@ TEST(Superres, TiledEqualsUntiledWhenThePadCoversTheReceptiveField) {
   four = tiled_upscale(rrdb, x, {.tile = 16, .pad = 10}).to_vector<float>();
   set_num_threads(saved);
   EXPECT_EQ(one, four);
+}
+
+// Wraps a network and notes whether any forward left a graph behind (its output requiring grad).
+class GraphProbe : public pix2pix::ImageTranslator {
+ public:
+  explicit GraphProbe(std::shared_ptr<pix2pix::ImageTranslator> g) : g_(register_module("g", std::move(g))) {}
+  Tensor forward(const Tensor& x, Generator* noise) const override {
+    Tensor y = g_->forward(x, noise);
+    if (y.requires_grad()) recorded = true;
+    ++tiles;
+    return y;
+  }
+  int64_t in_channels() const override { return g_->in_channels(); }
+  int64_t out_channels() const override { return g_->out_channels(); }
+  int64_t size_multiple() const override { return g_->size_multiple(); }
+  int64_t scale() const override { return g_->scale(); }
+  mutable std::atomic<bool> recorded{false};
+  mutable std::atomic<int64_t> tiles{0};
+
+ private:
+  std::shared_ptr<pix2pix::ImageTranslator> g_;
+};
+
+// Inference records no tape (the parameters require grad, yet no tile's output does): the memory beyond the output
+// is a tile's activations a thread, not the whole image's graph. max_tiles runs only that many tiles.
+TEST(Superres, TilesRunWithoutAGraph) {
+  Generator gen(9);
+  auto rrdb = std::make_shared<Rrdbnet>(3, 3, RrdbnetOptions{.scale = 4, .num_feat = 4, .num_block = 1,
+                                                              .num_grow_ch = 2}, gen);
+  GraphProbe probe(rrdb);
+  probe.eval();
+  const Tensor x = Tensor::rand({1, 3, 12, 12}, gen);
+  probe.forward(x, nullptr);
+  ASSERT_TRUE(probe.recorded) << "the probe must see a graph when one is recorded";
+  probe.recorded = false;
+  probe.tiles = 0;
+  tiled_upscale(probe, x, {.tile = 4, .pad = 2});
+  EXPECT_FALSE(probe.recorded);
+  EXPECT_EQ(probe.tiles, 9);
+  probe.tiles = 0;
+  const Tensor part = tiled_upscale(probe, x, {.tile = 4, .pad = 2, .max_tiles = 2});
+  EXPECT_EQ(probe.tiles, 2);
+  EXPECT_EQ(part.shape(), (Shape{1, 3, 48, 48}));
 }
 
 TEST(Superres, TileProgressCountsEveryTile) {

@@ -21,6 +21,7 @@
 
 #include "framework/core/error.h"
 #include "framework/core/unwritable.h"
+#include "framework/ops/shape.h"
 
 namespace hf::io {
 namespace fs = std::filesystem;
@@ -156,10 +157,13 @@ std::vector<float> to_interleaved(const Tensor& image, const char* op, int64_t& 
   c = image.size(0), h = image.size(1), w = image.size(2);
   HF_CHECK(c >= 1 && c <= 4 && h > 0 && w > 0, op, ": expected 1 to 4 channels and a non-empty image, got ",
            image.describe());
-  const std::vector<double> chw = image.to_double_vector();
-  std::vector<float> hwc(chw.size());
+  // float32 read in place (no double copy of the whole image: a 4096² RGB map is 400 MiB in doubles).
+  Tensor f = to_dtype(image.detach(), DType::f32);
+  if (!f.is_contiguous()) f = f.contiguous_copy();
+  const float* chw = f.data<float>();
+  std::vector<float> hwc(static_cast<size_t>(c * h * w));
   for (int64_t k = 0; k < c; ++k)
-    for (int64_t i = 0; i < h * w; ++i) hwc[static_cast<size_t>(i * c + k)] = static_cast<float>(chw[k * h * w + i]);
+    for (int64_t i = 0; i < h * w; ++i) hwc[static_cast<size_t>(i * c + k)] = chw[k * h * w + i];
   return hwc;
 }
 
