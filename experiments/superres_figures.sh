@@ -2,14 +2,15 @@
 # Super-resolution's figures (issue 13; docs/results.md, docs/performance.md), on SYNTHETIC data and random weights:
 #  1. quality: the small config (RRDBNet 2 blocks, nf 16, gc 8, x4 16² -> 64²) trained on C of 200 synthetic subjects
 #     at 64², then PSNR / SSIM on the held-out split against bicubic (eval superres), with the tile seams at pad 10;
-#  2. speed: `maps upscale` 256 -> 1024 and 1024 -> 4096 with RRDBNet at paper size (23 blocks, nf 64, gc 32) and
-#     SRVGGNetCompact at realesr-general-x4v3's size (nf 64, 32 convs), random weights shared with PyTorch through
-#     scripts/convert_weights.py, wall time and peak memory by /usr/bin/time -v, beside bench/superres_torch.py
-#     (the same network, tile and pad), and the machine's FP32 peak (../shared/bench/torch_ref/peak_flops.cpp).
+#  2. speed: RRDBNet at paper size (23 blocks, nf 64, gc 32) and SRVGGNetCompact at realesr-general-x4v3's size
+#     (nf 64, 32 convs), random weights shared with PyTorch through scripts/convert_weights.py: the first TILES tiles
+#     of 256² and 1024² inputs timed by headforge-superres-bench beside bench/superres_torch.py --max-tiles (same
+#     network, tiles and pad, one after the other) and extrapolated to the whole map; the peak memory of `maps
+#     upscale` by /usr/bin/time -v; the machine's FP32 peak (../shared/bench/torch_ref/peak_flops.cpp).
 #   bash experiments/superres_figures.sh [WORKDIR] [quality|speed|all]      (default /tmp/superres-figures, all)
-# RRDBNet's 1024 -> 4096 is ~37 TFLOP (~48 with the tiles' padding): by default it is not run, and the figures
-# extrapolate it from 256 -> 1024 by the ratio of the padded tile areas (same tile, same pad, both sides);
-# RRDB_4K_FULL=1 runs it on both sides (tens of minutes on 2 cores).
+# Needs the headforge and headforge-superres-bench targets built. RRDBNet's 1024 -> 4096 is ~37 TFLOP (~48 with the
+# tiles' padding, ~45 min on 2 idle cores): only its first TILES tiles are timed; RRDB_4K_FULL=1 also runs `maps
+# upscale` on all of it.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 H="$ROOT/build/headforge"
@@ -17,6 +18,7 @@ PY=/usr/bin/python3
 W="${1:-/tmp/superres-figures}"
 WHAT="${2:-all}"
 TILE="${TILE:-128}"
+TILES="${TILES:-4}"  # tiles timed a network and size (0: all)
 PAD="${PAD:-10}"
 mkdir -p "$W"
 cd "$W"
@@ -54,19 +56,27 @@ if [ "$WHAT" = speed ] || [ "$WHAT" = all ]; then
     [ -f $net.pth ] || $PY "$ROOT/bench/superres_torch.py" --net $net --size 8 --save-weights $net.pth
     [ -f $net.h5 ] || $PY "$ROOT/scripts/convert_weights.py" --kind real-esrgan $net.pth $net.h5
   done
-  for size in 256 1024; do  # uniform noise, 16-bit RGB
-    [ -f in$size.png ] || oiiotool --pattern noise:type=uniform:min=0:max=1 ${size}x$size 3 -d uint16 -o in$size.png
-  done
+  # Time: the same first TILES tiles (row-major) of a 256² and a 1024² input on both sides, in one run, and the
+  # extrapolation to every tile (labelled so in the JSON); 256² at tile 128 is 4 tiles, so all of it by default.
   for net in srvgg rrdbnet; do
     for size in 256 1024; do
-      if [ $net = rrdbnet ] && [ $size = 1024 ] && [ "${RRDB_4K_FULL:-0}" != 1 ]; then
-        echo "== rrdbnet 1024 -> 4096 skipped (RRDB_4K_FULL=1 runs it): extrapolate from 256 -> 1024 by padded tile area"
-        continue
-      fi
-      timed "hf_${net}_$size" "$H" maps upscale --weights $net.h5 --in in$size.png --out out_${net}_$size.png \
-        --tile $TILE --tile-pad $PAD
+      timed "hf_${net}_$size" "$ROOT/build/headforge-superres-bench" --weights $net.h5 --size $size --tile $TILE \
+        --pad $PAD --max-tiles "$TILES"
       timed "torch_${net}_$size" env BENCH_THREADS=2 $PY "$ROOT/bench/superres_torch.py" --net $net --size $size \
-        --tile $TILE --pad $PAD --weights $net.pth
+        --tile $TILE --pad $PAD --weights $net.pth --max-tiles "$TILES"
     done
   done
+  # Peak memory of the verb itself (uniform noise, 16-bit RGB PNG in and out): srvgg 1024 -> 4096 whole (a 4096²
+  # output), RRDBNet 256 -> 1024 whole (its tiles' working set is the same at 4096; RRDB_4K_FULL=1 runs that too).
+  for size in 256 1024; do
+    [ -f in$size.png ] || oiiotool --pattern noise:type=uniform:min=0:max=1 ${size}x$size 3 -d uint16 -o in$size.png
+  done
+  timed mem_rrdbnet_256 "$H" maps upscale --weights rrdbnet.h5 --in in256.png --out out_rrdbnet_256.png --tile $TILE \
+    --tile-pad $PAD
+  timed mem_srvgg_1024 "$H" maps upscale --weights srvgg.h5 --in in1024.png --out out_srvgg_1024.png --tile $TILE \
+    --tile-pad $PAD
+  if [ "${RRDB_4K_FULL:-0}" = 1 ]; then
+    timed mem_rrdbnet_1024 "$H" maps upscale --weights rrdbnet.h5 --in in1024.png --out out_rrdbnet_1024.png \
+      --tile $TILE --tile-pad $PAD
+  fi
 fi
