@@ -22,7 +22,7 @@
 #include "framework/ops/concat.h"
 #include "framework/ops/shape.h"
 #include "models/superres/superres_model.h"
-#include "models/superres/tiled_upscale.h"
+#include "models/superres/upscale_image.h"
 
 namespace hf::cli {
 
@@ -49,16 +49,6 @@ Tensor expand_copy(const Tensor& t, int64_t n, int64_t axis) {
   return concat(parts, axis);
 }
 
-// [C, H, W] padded at the bottom and right by edge repetition to multiples of m.
-Tensor pad_to_multiple(const Tensor& img, int64_t m) {
-  const int64_t H = img.size(1), W = img.size(2), ph = (m - H % m) % m, pw = (m - W % m) % m;
-  if (ph == 0 && pw == 0) return img;
-  Tensor out = img;
-  if (pw) out = concat({out, expand_copy(slice(out, 2, W - 1, W), pw, 2)}, 2);
-  if (ph) out = concat({out, expand_copy(slice(out, 1, H - 1, H), ph, 1)}, 1);
-  return out.contiguous_copy();
-}
-
 // The networks in turn on [C, H, W]; progress on a terminal once a run passes a second.
 Tensor run_chain(const std::vector<superres::LoadedSuperres>& nets, const Tensor& img, const UpscaleOptions& o,
                  const std::string& what) {
@@ -67,9 +57,6 @@ Tensor run_chain(const std::vector<superres::LoadedSuperres>& nets, const Tensor
   const auto start = std::chrono::steady_clock::now();
   bool shown = false;
   for (size_t k = 0; k < nets.size(); ++k) {
-    const pix2pix::ImageTranslator& G = *nets[k].G;
-    const int64_t H = x.size(1), W = x.size(2), m = G.size_multiple();
-    const Tensor padded = pad_to_multiple(x, m);
     auto progress = [&](int64_t done, int64_t total) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (!tty || s < 1.0) return;
@@ -77,8 +64,7 @@ Tensor run_chain(const std::vector<superres::LoadedSuperres>& nets, const Tensor
                    nets.size(), static_cast<long long>(done), static_cast<long long>(total), s);
       shown = true;
     };
-    const Tensor y = superres::tiled_upscale(G, unsqueeze(padded, 0), {.tile = o.tile, .pad = o.tile_pad}, progress);
-    x = slice(slice(select(y, 0, 0), 1, 0, H * G.scale()), 2, 0, W * G.scale()).contiguous_copy();
+    x = superres::upscale_image(*nets[k].G, x, {.tile = o.tile, .pad = o.tile_pad}, progress);
   }
   if (shown) std::fprintf(stderr, "\n");
   return x;
