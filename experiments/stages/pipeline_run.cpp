@@ -14,6 +14,7 @@
 #include "framework/train/run_dir.h"
 #include "framework/train/stage_registry.h"
 #include "models/pipeline/pipeline_file.h"
+#include "models/pipeline/superres_levels.h"
 
 namespace hf::stages {
 
@@ -21,11 +22,49 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The stage types a pipeline trains, in order (the super-resolution stages join them with issue 13).
+// The stage types a pipeline trains once each, in order; then any number of super-resolution stages.
 const std::vector<std::string>& pipeline_stage_types() {
   static const std::vector<std::string> types{"geometry",    "texture",  "skin_tone",
                                               "reflectance", "specular", "displacement"};
   return types;
+}
+constexpr const char* kSuperresStage = "superres";
+
+// The resolved config of a planned stage.
+Config config_of(const PipelineStageConfig& s) { return load_training_config(s.config, s.overrides); }
+
+// The SR levels the planned superres stages make (errors name the pipeline config).
+std::vector<pipeline::SuperresLevel> plan_levels(const fs::path& config, const std::vector<PipelineStageConfig>& plan) {
+  int64_t res_G = 0, res_C = 0;
+  std::vector<pipeline::SuperresNetwork> networks;
+  for (const PipelineStageConfig& s : plan) {
+    if (s.stage == "texture") res_G = config_of(s).get_int("res");
+    if (s.stage == "reflectance") res_C = config_of(s).get_int("res");
+    if (s.stage != kSuperresStage) continue;
+    const Config cfg = config_of(s);
+    networks.push_back({s.name, cfg.get_list<std::string>("maps"), cfg.get_int("res"), cfg.get_int("scale")});
+  }
+  return pipeline::superres_levels(res_G, res_C, networks, config.string());
+}
+
+// --random-init: the stage's untrained model written as its run's one checkpoint (step 0) with config.yaml.
+fs::path write_untrained_stage(const PipelineStageConfig& s, const Config& cfg, const fs::path& dir) {
+  const train::Stage& stage = train::StageRegistry::global().at(s.stage);
+  HF_CHECK(stage.untrained, "--random-init: stage ", s.stage, " (", s.name, ") cannot make an untrained model");
+  const train::UntrainedModel m = stage.untrained(cfg);
+  const train::RunDir run(dir);
+  fs::create_directories(run.checkpoints());
+  train::write_file_atomic(run.config(), cfg.dump());
+  io::Checkpoint ck;
+  ck.model_type = cfg.type_of("model");
+  ck.config_yaml = cfg.dump();
+  ck.git_revision = train::git_revision();
+  ck.model = io::module_state(*m.model);
+  if (m.ema) ck.ema = io::module_state(*m.ema);
+  const fs::path file = run.checkpoint(0);
+  io::save_checkpoint(file, ck);
+  run.update_latest(file);
+  return file;
 }
 
 Schema pipeline_schema() {
@@ -76,8 +115,8 @@ std::vector<PipelineStageConfig> plan_pipeline(const fs::path& config, const std
     HF_CHECK(n == 1, config.string(), ": stages: ", n, " ", type, " configs, a pipeline needs exactly one");
   }
   for (const PipelineStageConfig& s : plan)
-    HF_CHECK(std::find(pipeline_stage_types().begin(), pipeline_stage_types().end(), s.stage) !=
-                 pipeline_stage_types().end(),
+    HF_CHECK(s.stage == kSuperresStage || std::find(pipeline_stage_types().begin(), pipeline_stage_types().end(),
+                                                    s.stage) != pipeline_stage_types().end(),
              config.string(), ": stages: ", s.config.string(), " trains stage '", s.stage, "', not one of a pipeline's");
   auto index_of = [&](const std::string& type) {
     return std::find_if(plan.begin(), plan.end(), [&](const auto& s) { return s.stage == type; }) - plan.begin();
@@ -111,11 +150,12 @@ std::vector<PipelineStageConfig> plan_pipeline(const fs::path& config, const std
   texture.overrides.insert(texture.overrides.begin(), "geometry=" + geometry.string());
   for (const PipelineStageConfig& s : plan) {  // every error before anything trains
     try {
-      load_training_config(s.config, s.overrides);
+      config_of(s);
     } catch (const Error& e) {
       HF_FAIL("pipeline ", config.string(), ": stage ", s.name, ": ", e.what());
     }
   }
+  plan_levels(config, plan);
   return plan;
 }
 
@@ -124,17 +164,38 @@ PipelineOutcome run_pipeline(const fs::path& config, const std::vector<std::stri
   HF_CHECK(flags.resume.empty() || flags.resume == "auto", "--resume ", flags.resume,
            ": a pipeline resumes with --resume auto (the first unfinished stage continues)");
   HF_CHECK(flags.init.empty(), "--init: not with a pipeline (to fine-tune one stage, train its config alone)");
+  HF_CHECK(!flags.random_init || flags.resume.empty(), "--random-init: not with --resume (nothing trains)");
   const fs::path pipe = fs::absolute(flags.out).lexically_normal();
   const std::vector<PipelineStageConfig> plan = plan_pipeline(config, overrides, pipe);
   std::error_code ec;
   fs::create_directories(pipe, ec);
   HF_CHECK(fs::is_directory(pipe), "--out '", pipe.string(), "': cannot create the folder (", ec.message(), ")");
+  if (flags.random_init)
+    for (const PipelineStageConfig& s : plan)
+      HF_CHECK(train::RunDir(pipe / s.name).list_checkpoints().empty(), "--random-init: '", (pipe / s.name).string(),
+               "' holds checkpoints already (write the untrained pipeline into a new folder)");
   pipeline::PipelineFile file;
+  file.untrained = flags.random_init;
+  auto record = [&](const PipelineStageConfig& s, const fs::path& last) {
+    file.stages.push_back({s.name, s.stage, fs::absolute(s.config).lexically_normal().string(),
+                           fs::relative(last, pipe).string(),
+                           io::tensors_sha256(io::load_checkpoint(last).model.parameters)});
+  };
   for (size_t i = 0; i < plan.size(); ++i) {
     const PipelineStageConfig& s = plan[i];
-    const Config cfg = load_training_config(s.config, s.overrides);
+    const Config cfg = config_of(s);
     RunFlags f = flags;
     f.out = pipe / s.name;
+    if (s.stage == "texture") file.res_G = cfg.get_int("res");
+    if (s.stage == "reflectance") file.res_C = cfg.get_int("res");
+    if (flags.random_init) {
+      if (!flags.quiet)
+        std::cerr << "headforge: pipeline stage " << i + 1 << "/" << plan.size() << ": " << s.name << " (" << s.stage
+                  << "), untrained weights\n";
+      const fs::path last = write_untrained_stage(s, cfg, f.out);
+      record(s, last);
+      continue;
+    }
     // --resume auto: a stage with checkpoints continues (or says it has finished), one without starts.
     if (flags.resume == "auto" && train::RunDir(f.out).list_checkpoints().empty()) f.resume.clear();
     if (!flags.quiet)
@@ -148,13 +209,10 @@ PipelineOutcome run_pipeline(const fs::path& config, const std::vector<std::stri
     const auto checkpoints = train::RunDir(f.out).list_checkpoints();
     HF_CHECK(!checkpoints.empty(), "pipeline: stage ", s.name, " left no checkpoint in ", f.out.string());
     const fs::path& last = checkpoints.back().second;
-    file.stages.push_back({s.name, s.stage, fs::absolute(s.config).lexically_normal().string(),
-                           fs::relative(last, pipe).string(),
-                           io::tensors_sha256(io::load_checkpoint(last).model.parameters)});
-    if (s.stage == "texture") file.res_G = cfg.get_int("res");
-    if (s.stage == "reflectance") file.res_C = cfg.get_int("res");
+    record(s, last);
   }
-  file.res_output = file.res_C;
+  for (const pipeline::SuperresLevel& l : plan_levels(config, plan)) file.res_superres.push_back(l.res);
+  file.res_output = file.res_superres.empty() ? file.res_C : file.res_superres.back();
   pipeline::write_pipeline_file(pipe, file);
   return PipelineOutcome::finished;
 }

@@ -1,11 +1,14 @@
 // Stage `pipeline` (paper §3, Fig. 2; issue 14): one config naming each stage's config, trained in order — F, G,
-// G_A, G_C, G_Es, G_En — each in its own run folder PIPE/<name>/ (<name> the stage config's file stem), then
+// G_A, G_C, G_Es, G_En, then the super-resolution networks (stage superres, any number; their levels:
+// models/pipeline/superres_levels.h) — each in its own run folder PIPE/<name>/ (<name> the stage config's file stem), then
 // PIPE/pipeline.yaml (models/pipeline/pipeline_file.h) naming every final checkpoint. The texture stage is given
 // geometry=PIPE/<geometry stage>/checkpoints/latest.h5. Overrides: `key=value` applies to every stage whose config
 // has the key (an error when none has it), `<name>.key=value` to that stage only. `--resume auto` continues the
-// first unfinished stage (finished ones are kept as they are).
+// first unfinished stage (finished ones are kept as they are). `--random-init` trains nothing and reads no data: each
+// stage's checkpoint (step 0) holds freshly initialised weights (Stage::untrained) and pipeline.yaml says untrained.
 //   stage: pipeline
-//   stages: [geometry.yaml, texture.yaml, skin_tone.yaml, reflectance.yaml, specular.yaml, displacement.yaml]
+//   stages: [geometry.yaml, texture.yaml, skin_tone.yaml, reflectance.yaml, specular.yaml, displacement.yaml,
+//            superres_colour.yaml, superres_data.yaml]
 #pragma once
 
 #include <filesystem>

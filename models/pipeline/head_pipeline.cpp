@@ -2,12 +2,15 @@
 #include "models/pipeline/head_pipeline.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "datasets/prepare/frankot_chellappa.h"
 #include "framework/core/error.h"
 #include "framework/core/strings.h"
 #include "framework/ops/ops.h"
+#include "framework/ops/resize_bicubic.h"
 #include "models/pix2pix/tiled_inference.h"
+#include "models/superres/upscale_image.h"
 
 namespace hf::pipeline {
 
@@ -24,9 +27,36 @@ const std::vector<std::string>& translator_stage_names() {
 Tensor batch_of(const Tensor& map) { return unsqueeze(contiguous(map), 0); }
 Tensor first_of(const Tensor& batch) { return contiguous(select(batch, 0, 0)); }
 
+// f() timed into `seconds` under `what`.
+template <typename F>
+Tensor timed(std::vector<std::pair<std::string, double>>& seconds, const std::string& what, F&& f) {
+  const auto start = std::chrono::steady_clock::now();
+  Tensor out = f();
+  seconds.emplace_back(what, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return out;
+}
+
+// The channels of each map the SR chain upscales.
+int64_t channels_of(const std::string& map) { return map == "C" ? 3 : 1; }
+
+// [C, r, r] -> [C, R, R] by bicubic resampling, antialiased when shrinking.
+Tensor resampled(const Tensor& map, int64_t R) {
+  if (map.size(1) == R && map.size(2) == R) return map;
+  return first_of(resize_bicubic(batch_of(map), R, R, map.size(1) > R));
+}
+
 void check_map(const Tensor& map, int64_t channels, const char* what) {
   HF_CHECK(map.defined() && map.dim() == 3 && map.size(0) == channels && map.size(1) > 0 && map.size(2) > 0, what, " ",
            map.describe(), " should be [", channels, ", H, W]");
+}
+
+// A stage's checkpoint, which must exist.
+fs::path checkpoint_path(const PipelineFile& file, const PipelineStage& stage, const std::string& name) {
+  const fs::path f = (file.dir / stage.checkpoint).lexically_normal();
+  std::error_code ec;
+  HF_CHECK(fs::is_regular_file(f, ec), "pipeline '", name, "': the ", stage.name, " checkpoint '", f.string(),
+           "' is missing");
+  return f;
 }
 
 }  // namespace
@@ -37,11 +67,8 @@ std::unique_ptr<HeadPipeline> HeadPipeline::open(const fs::path& pipe) {
   p->file_ = read_pipeline_file(pipe);
   const std::string name = p->path_.string();
   auto checkpoint = [&](const std::string& stage) {
-    const fs::path f = p->file_.checkpoint_of(stage);
-    std::error_code ec;
-    HF_CHECK(fs::is_regular_file(f, ec), "pipeline '", name, "': the ", stage, " checkpoint '", f.string(),
-             "' is missing");
-    return f;
+    p->file_.checkpoint_of(stage);  // hf::Error when the pipeline has no such stage
+    return checkpoint_path(p->file_, *p->file_.find(stage), name);
   };
   p->geometry_ = mesh_vae::GeometryGenerator::open(checkpoint("geometry"));
   p->texture_ = std::make_unique<stylegan2::LoadedTexture>(stylegan2::load_texture_generator(checkpoint("texture")));
@@ -51,6 +78,18 @@ std::unique_ptr<HeadPipeline> HeadPipeline::open(const fs::path& pipe) {
              t.model->task().stage, "' translator");
     p->translators_.emplace_back(stage, std::move(t));
   }
+  for (const PipelineStage* s : p->file_.all_of("superres")) {
+    superres::LoadedSuperres sr = superres::load_superres(checkpoint_path(p->file_, *s, name));
+    for (const std::string& map : superres_map_names())
+      HF_CHECK(std::find(sr.task.maps.begin(), sr.task.maps.end(), map) == sr.task.maps.end() ||
+                   sr.task.channels == channels_of(map),
+               "pipeline '", name, "': the superres stage ", s->name, " takes ", map, " with ", sr.task.channels,
+               " channels, expected ", channels_of(map));
+    p->superres_networks_.push_back({s->name, sr.task.maps, sr.task.res, sr.spec.scale()});
+    p->superres_.push_back(std::move(sr));
+  }
+  p->levels_ = superres_levels(p->texture_->resolution, p->translator("reflectance").task().res, p->superres_networks_,
+                               "pipeline '" + name + "'");
   HF_CHECK(p->texture_->z_g_dim == 0 || p->texture_->z_g_dim == p->geometry_->latent_dim(), "pipeline '", name,
            "': the texture model takes z_g of size ", p->texture_->z_g_dim, ", the geometry model makes ",
            p->geometry_->latent_dim());
@@ -63,7 +102,27 @@ const pix2pix::TranslatorModel& HeadPipeline::translator(const std::string& stag
   HF_FAIL("pipeline '", path_.string(), "': no ", stage, " translator");
 }
 
-std::vector<int64_t> HeadPipeline::output_resolutions() const { return {translator("reflectance").task().res}; }
+std::vector<int64_t> HeadPipeline::output_resolutions() const {
+  std::vector<int64_t> out{translator("reflectance").task().res};
+  for (const SuperresLevel& l : levels_) out.push_back(l.res);
+  return out;
+}
+
+Tensor HeadPipeline::upscale(const std::string& map, const Tensor& x, int64_t texture_res) const {
+  check_map(x, channels_of(map), ("superres: " + map).c_str());
+  if (texture_res == output_resolutions().front()) return x;
+  Tensor y = x;
+  for (const SuperresLevel& level : levels_) {
+    if (level.res > texture_res) break;
+    if (y.size(1) >= level.res) continue;  // G_En's maps may already be there
+    const superres::LoadedSuperres& net = superres_[level.network_for(superres_networks_, map)];
+    const auto k = std::find(net.task.maps.begin(), net.task.maps.end(), map) - net.task.maps.begin();
+    const double scale = net.task.map_scale[static_cast<size_t>(k)];  // network value = map value / scale
+    y = superres::upscale_image(*net.G, resampled(y, level.res / net.spec.scale()) / scale) * scale;
+  }
+  y = resampled(y, texture_res);
+  return map == "displacement" ? y : clamp(y, 0.0, 1.0);
+}
 
 Tensor HeadPipeline::color_map(const Tensor& melanin_map, double skin_tone_alpha) const {
   check_map(melanin_map, 3, "G_A: the melanin map M");
@@ -103,12 +162,14 @@ Tensor HeadPipeline::normal_map(const Tensor& displacement) const {
   return data::spectral_normals(displacement, texel);
 }
 
-Tensor HeadPipeline::derive_from_reflectance(const Tensor& reflectance, DerivedMaps& out) const {
-  out.reflectance_C = reflectance;
-  out.specular_S = specular_map(reflectance);
-  out.displacement = displacement_map(reflectance);
-  out.normal_N = normal_map(out.displacement);
-  return reflectance;
+void HeadPipeline::derive_from_reflectance(const Tensor& reflectance, int64_t texture_res, DerivedMaps& out) const {
+  auto& t = out.seconds;
+  const Tensor S = timed(t, "G_Es", [&] { return specular_map(reflectance); });
+  const Tensor D = timed(t, "G_En", [&] { return displacement_map(reflectance); });
+  out.reflectance_C = timed(t, "SR C", [&] { return upscale("C", reflectance, texture_res); });
+  out.specular_S = timed(t, "SR S", [&] { return upscale("S", S, texture_res); });
+  out.displacement = timed(t, "SR displacement", [&] { return upscale("displacement", D, texture_res); });
+  out.normal_N = timed(t, "normals", [&] { return normal_map(out.displacement); });
 }
 
 void HeadPipeline::check_texture_res(int64_t texture_res) const {
@@ -123,21 +184,29 @@ DerivedMaps HeadPipeline::derive(const Tensor& melanin_map, const Tensor& detail
                                  int64_t texture_res) const {
   check_texture_res(texture_res);
   DerivedMaps out;
-  out.color_A = color_map(melanin_map, skin_tone_alpha);
-  derive_from_reflectance(reflectance_map(out.color_A, detail_map), out);
+  out.color_A = timed(out.seconds, "G_A", [&] { return color_map(melanin_map, skin_tone_alpha); });
+  const Tensor C = timed(out.seconds, "G_C", [&] { return reflectance_map(out.color_A, detail_map); });
+  derive_from_reflectance(C, texture_res, out);
   return out;
 }
 
 DerivedMaps HeadPipeline::derive_edit(const DerivedMaps& before, const Tensor& color_map, const Tensor& detail_map,
                                       const Tensor& edited_color_map, const Tensor& edited_detail_map) const {
+  const int64_t R = before.reflectance_C.size(1);
+  check_texture_res(R);
   const Tensor c0 = reflectance_map(color_map, detail_map), c1 = reflectance_map(edited_color_map, edited_detail_map);
-  HF_CHECK(before.reflectance_C.shape() == c0.shape(), "edit: the head's reflectance ", before.reflectance_C.describe(),
-           " is not at G_C's output size ", c0.describe(), " (a pipeline with super-resolution: not yet supported)");
+  const Tensor C0 = upscale("C", c0, R);
+  HF_CHECK(before.reflectance_C.shape() == C0.shape(), "edit: the head's reflectance ", before.reflectance_C.describe(),
+           " is not at the pipeline's ", R, "² output ", C0.describe());
+  // Each map's change through its network and the SR chain: zero where the edit does not reach.
+  auto change = [&](const std::string& map, const Tensor& net0, const Tensor& net1) {
+    return upscale(map, net1, R) - upscale(map, net0, R);
+  };
   DerivedMaps out;
   out.color_A = edited_color_map;
-  out.reflectance_C = clamp(before.reflectance_C + (c1 - c0), 0.0, 1.0);
-  out.specular_S = clamp(before.specular_S + (specular_map(c1) - specular_map(c0)), 0.0, 1.0);
-  out.displacement = before.displacement + (displacement_map(c1) - displacement_map(c0));
+  out.reflectance_C = clamp(before.reflectance_C + (upscale("C", c1, R) - C0), 0.0, 1.0);
+  out.specular_S = clamp(before.specular_S + change("S", specular_map(c0), specular_map(c1)), 0.0, 1.0);
+  out.displacement = before.displacement + change("displacement", displacement_map(c0), displacement_map(c1));
   out.normal_N = normal_map(out.displacement);
   return out;
 }

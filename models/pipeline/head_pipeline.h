@@ -1,8 +1,10 @@
 // A trained pipeline loaded for inference (paper §3, Fig. 2): F makes the geometry from z_g, G makes M and H from
 // (z_g, z_t), and the translators derive the rest — A = G_A(M, α) (§3.3), C = G_C(A, H) (§3.3, A and H upsampled
 // bilinearly to G_C's resolution), S = G_Es(C) and the displacement G_En(C) (§3.4; G_En in overlapping cross-faded
-// tiles of its training patch), and the normal map N from the displacement by spectral derivatives (§3.4). Every
-// network in eval mode and G with constant noise, so a head is reproducible.
+// tiles of its training patch), and the normal map N from the displacement by spectral derivatives (§3.4); then the
+// super-resolution networks (§3.5; superres_levels.h) bring C, S and the displacement to the texture resolution,
+// tiled as `maps upscale` runs them, and N is recomputed from the upscaled displacement. Every network in eval mode
+// and G with constant noise, so a head is reproducible.
 #pragma once
 
 #include <filesystem>
@@ -11,9 +13,14 @@
 
 #include "framework/core/tensor.h"
 #include "models/mesh_vae/geometry_generator.h"
+#include <string>
+#include <utility>
+
 #include "models/pipeline/pipeline_file.h"
+#include "models/pipeline/superres_levels.h"
 #include "models/pix2pix/translator_model.h"
 #include "models/stylegan2/texture_checkpoint.h"
+#include "models/superres/superres_model.h"
 
 namespace hf::pipeline {
 
@@ -22,6 +29,9 @@ namespace hf::pipeline {
 // tangent-space normals (OpenGL convention). A at G's resolution; C, S, displacement and N at the output one.
 struct DerivedMaps {
   Tensor color_A, reflectance_C, specular_S, displacement, normal_N;
+  // Wall seconds of each step that made them ("G_A", "G_C", "G_Es", "G_En", "SR C", "SR S", "SR displacement",
+  // "normals"), in order: generate --verbose prints them.
+  std::vector<std::pair<std::string, double>> seconds;
 };
 
 class HeadPipeline {
@@ -33,8 +43,10 @@ class HeadPipeline {
   const std::filesystem::path& path() const { return path_; }  // pipeline.yaml
   mesh_vae::GeometryGenerator& geometry() const { return *geometry_; }
   stylegan2::LoadedTexture& texture() const { return *texture_; }
-  // The texture resolutions the pipeline can write (G_C's; later stages add theirs), ascending.
+  // The texture resolutions the pipeline can write (G_C's, then each super-resolution level's), ascending.
   std::vector<int64_t> output_resolutions() const;
+  // Whether the pipeline was written by `train --random-init` (its heads say untrained: true).
+  bool untrained() const { return file_.untrained; }
   // hf::Error naming --texture-res and listing output_resolutions() unless `texture_res` is one of them.
   void check_texture_res(int64_t texture_res) const;
 
@@ -47,25 +59,37 @@ class HeadPipeline {
   // N [3, R, R] of a displacement [1, R, R] whose texels span G_En's texel length scaled to R.
   Tensor normal_map(const Tensor& displacement) const;
 
+  // The SR chain on one of superres_map_names() (values in the map's units, [C, r, r]) up to `texture_res`: each
+  // level below or at it whose resolution the map has not reached runs the level's network for the map, the map
+  // first resampled (bicubic, antialiased when shrinking) to the network's input resolution when it is not there;
+  // a map already at a level's resolution skips it. C and S are clamped to [0, 1]. At G_C's resolution: unchanged.
+  Tensor upscale(const std::string& map, const Tensor& x, int64_t texture_res) const;
+
   // Everything after M and H; `texture_res` one of output_resolutions() (hf::Error listing them otherwise).
   DerivedMaps derive(const Tensor& melanin_map, const Tensor& detail_map, double skin_tone_alpha,
                      int64_t texture_res) const;
   // The derived maps of an edit: each map changes by its network's difference, C' = C + G_C(A', H') - G_C(A, H),
   // and likewise S and the displacement (N recomputed from the new displacement), so texels no network made keep
-  // what the edit did not touch. `before` holds the head's current maps (at texture_res).
+  // what the edit did not touch; above G_C's resolution through SR: C' = C + SR(G_C(A', H')) - SR(G_C(A, H)), S' =
+  // S + SR(G_Es(C_net')) - SR(G_Es(C_net)), likewise the displacement. `before` holds the head's current maps, at
+  // one of output_resolutions() (its C's size).
   DerivedMaps derive_edit(const DerivedMaps& before, const Tensor& color_map, const Tensor& detail_map,
                           const Tensor& edited_color_map, const Tensor& edited_detail_map) const;
 
  private:
   HeadPipeline() = default;
   const pix2pix::TranslatorModel& translator(const std::string& stage) const;
-  Tensor derive_from_reflectance(const Tensor& reflectance, DerivedMaps& out) const;
+  // S, displacement and N from G_C's C, every map then brought to texture_res.
+  void derive_from_reflectance(const Tensor& reflectance, int64_t texture_res, DerivedMaps& out) const;
 
   std::filesystem::path path_;
   PipelineFile file_;
   std::unique_ptr<mesh_vae::GeometryGenerator> geometry_;
   std::unique_ptr<stylegan2::LoadedTexture> texture_;
   std::vector<std::pair<std::string, pix2pix::LoadedTranslator>> translators_;
+  std::vector<superres::LoadedSuperres> superres_;  // in the pipeline's order
+  std::vector<SuperresNetwork> superres_networks_;  // the same, as superres_levels() reads them
+  std::vector<SuperresLevel> levels_;
 };
 
 }  // namespace hf::pipeline

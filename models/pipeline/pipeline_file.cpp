@@ -21,6 +21,13 @@ const PipelineStage* PipelineFile::find(const std::string& stage) const {
   return nullptr;
 }
 
+std::vector<const PipelineStage*> PipelineFile::all_of(const std::string& stage) const {
+  std::vector<const PipelineStage*> out;
+  for (const PipelineStage& s : stages)
+    if (s.stage == stage) out.push_back(&s);
+  return out;
+}
+
 fs::path PipelineFile::checkpoint_of(const std::string& stage) const {
   const PipelineStage* s = find(stage);
   HF_CHECK(s, "pipeline '", pipeline_file_path(dir).string(), "': no ", stage, " stage");
@@ -59,6 +66,8 @@ PipelineFile read_pipeline_file(const fs::path& pipe) {
     p.res_G = r["G"].as<int64_t>();
     p.res_C = r["C"].as<int64_t>();
     p.res_output = r["output"].as<int64_t>();
+    if (r["superres"]) p.res_superres = r["superres"].as<std::vector<int64_t>>();
+    p.untrained = root["untrained"] && root["untrained"].as<bool>();
   } catch (const YAML::Exception& e) {
     HF_FAIL("pipeline '", name, "': ", e.what());
   }
@@ -75,8 +84,11 @@ void write_pipeline_file(const fs::path& dir, const PipelineFile& p) {
       << YAML::Value << YAML::DoubleQuoted << s.checkpoint << YAML::Key << "params_sha256" << YAML::Value
       << s.params_sha256 << YAML::EndMap;
   e << YAML::EndMap << YAML::Key << "resolutions" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "G"
-    << YAML::Value << p.res_G << YAML::Key << "C" << YAML::Value << p.res_C << YAML::Key << "output" << YAML::Value
-    << p.res_output << YAML::EndMap << YAML::EndMap;
+    << YAML::Value << p.res_G << YAML::Key << "C" << YAML::Value << p.res_C;
+  if (!p.res_superres.empty()) e << YAML::Key << "superres" << YAML::Value << YAML::Flow << p.res_superres;
+  e << YAML::Key << "output" << YAML::Value << p.res_output << YAML::EndMap;
+  if (p.untrained) e << YAML::Key << "untrained" << YAML::Value << true;
+  e << YAML::EndMap;
   train::write_file_atomic(dir / "pipeline.yaml",
                            "# A trained headforge pipeline (layout in models/pipeline/pipeline_file.h)\n" +
                                std::string(e.c_str()) + "\n");

@@ -8,7 +8,9 @@
 //       config: "/abs/configs/small/geometry.yaml"
 //       checkpoint: "geometry/checkpoints/ckpt-56.h5"   # relative to PIPE (the folder can move)
 //       params_sha256: HEX
-//   resolutions: {G: 64, C: 64, output: 64}   # G's maps, G_C's, the highest the pipeline writes
+//   resolutions: {G: 64, C: 64, superres: [256], output: 256}   # G's maps, G_C's, the SR levels' (superres_levels.h;
+//                                 # absent without SR stages), the highest the pipeline writes
+//   untrained: true               # only when written by `train --random-init` (fresh weights, no data)
 #pragma once
 
 #include <cstdint>
@@ -33,6 +35,11 @@ struct PipelineFile {
   std::filesystem::path dir;  // the folder holding pipeline.yaml (set by read_pipeline_file)
   std::vector<PipelineStage> stages;
   int64_t res_G = 0, res_C = 0, res_output = 0;
+  std::vector<int64_t> res_superres;  // the SR levels' output resolutions, ascending
+  bool untrained = false;             // train --random-init
+
+  // Every stage of type `stage`, in training order.
+  std::vector<const PipelineStage*> all_of(const std::string& stage) const;
 
   // The stage of type `stage` (the first, in training order), or null.
   const PipelineStage* find(const std::string& stage) const;
