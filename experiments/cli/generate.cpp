@@ -11,6 +11,7 @@
 // --pipeline PIPE (in place of --geometry) takes F and G from a trained pipeline and derives every other map through
 // its translators (paper Fig. 2: A = G_A(M, alpha), C = G_C(A, H), S, displacement, N), writing the head folder of
 // models/pipeline/head_folder.h (maps/, head.yaml, preview.png as the render verb draws it, head.glb).
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -52,6 +53,7 @@ struct GenerateOptions {
   std::string pipeline;
   double alpha = 1.0;
   int64_t texture_res = 0;
+  bool verbose = false;
 };
 
 // The texture model of --texture and the z_t of the head being written.
@@ -62,7 +64,17 @@ struct HeadTexture {
   const pipeline::HeadPipeline* pipeline = nullptr;  // --pipeline: every map and head.yaml
   double alpha = 1.0;
   int64_t texture_res = 0;
+  bool verbose = false;  // --verbose: each step's wall time on stderr
 };
+
+// --verbose: "headforge: DIR: STEP S s" on stderr, the seconds since `since`, which then restarts.
+void report_time(bool verbose, const fs::path& dir, const char* step, std::chrono::steady_clock::time_point& since) {
+  const auto now = std::chrono::steady_clock::now();
+  if (verbose)
+    std::fprintf(stderr, "headforge: %s: %s %.3f s\n", dir.string().c_str(), step,
+                 std::chrono::duration<double>(now - since).count());
+  since = now;
+}
 
 // --pipeline: the maps after M and H, head.yaml and the textured preview.
 void write_pipeline_maps(const fs::path& dir, const io::TriMesh& head, const stylegan2::TextureMaps& maps,
@@ -72,7 +84,12 @@ void write_pipeline_maps(const fs::path& dir, const io::TriMesh& head, const sty
   m.melanin_M = contiguous(select(maps.melanin_map, 0, 0));
   m.detail_H = contiguous(select(maps.detail_map, 0, 0));
   m.derived = p.derive(m.melanin_M, m.detail_H, texture.alpha, texture.texture_res);
+  if (texture.verbose)
+    for (const auto& [step, s] : m.derived.seconds)
+      std::fprintf(stderr, "headforge: %s: %s %.3f s\n", dir.string().c_str(), step.c_str(), s);
+  auto since = std::chrono::steady_clock::now();
   pipeline::write_head_maps(dir, m);
+  report_time(texture.verbose, dir, "write maps", since);
   pipeline::HeadRecord r;
   r.source = latent.source;
   r.classes = latent.classes;
@@ -80,12 +97,15 @@ void write_pipeline_maps(const fs::path& dir, const io::TriMesh& head, const sty
   r.stream = latent.stream;
   r.skin_tone_alpha = texture.alpha;
   r.texture_res = texture.texture_res;
+  r.untrained = p.untrained();
   r.pipeline = fs::absolute(p.path()).lexically_normal().string();
   r.pipeline_sha256 = pipeline::pipeline_sha256(p.path());
   r.maps = pipeline::head_map_files();
   pipeline::write_head_record(dir, r);
   render::write_head_render(dir, dir / "preview.png");  // as `headforge render DIR` draws it
+  report_time(texture.verbose, dir, "preview.png", since);
   render::write_head_glb(dir, dir / "head.glb");
+  report_time(texture.verbose, dir, "head.glb", since);
 }
 
 mesh_vae::ClassRequest parse_classes(const std::vector<std::string>& flags) {
@@ -99,8 +119,10 @@ void write_head(const mesh_vae::GeometryGenerator& g, const fs::path& dir, const
   std::error_code ec;
   fs::create_directories(dir, ec);
   HF_CHECK(fs::is_directory(dir), "--out '", dir.string(), "': cannot create the folder (", ec.message(), ")");
+  auto since = std::chrono::steady_clock::now();
   const Tensor v = g.decode_vertices(Tensor::from_vector<float>(z, {1, g.latent_dim()}));
   const io::TriMesh head = mesh_vae::template_mesh_with(g.head_template(), reshape(v, {v.size(1), 3}));
+  report_time(texture.verbose, dir, "F", since);
   io::write_obj(dir / "mesh.obj", head);
   if (preview && !texture.pipeline) render::write_head_preview(dir / "preview.png", head);
   latent.checkpoint = fs::absolute(g.checkpoint()).lexically_normal().string();
@@ -110,9 +132,11 @@ void write_head(const mesh_vae::GeometryGenerator& g, const fs::path& dir, const
   if (texture.model) {
     stylegan2::LoadedTexture& t = *texture.model;
     const auto zt = static_cast<int64_t>(texture.z_t.size());
+    since = std::chrono::steady_clock::now();
     const stylegan2::TextureMaps maps =
         stylegan2::generate_texture_maps(*t.G, Tensor::from_vector<float>(texture.z_t, {1, zt}),
                                          Tensor::from_vector<float>(z, {1, g.latent_dim()}), texture.psi);
+    report_time(texture.verbose, dir, "G", since);
     if (texture.pipeline)
       write_pipeline_maps(dir, head, maps, latent, texture);
     else
@@ -198,6 +222,7 @@ void run_generate(const GenerateOptions& o) {
     texture.psi = o.texture_truncation;
     texture.alpha = o.alpha;
     texture.texture_res = o.texture_res > 0 ? o.texture_res : pipe->output_resolutions().back();
+    texture.verbose = o.verbose;
     pipe->check_texture_res(texture.texture_res);  // before any head is written
   } else {
     generator = mesh_vae::GeometryGenerator::open(o.geometry);
@@ -253,6 +278,7 @@ void register_generate(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--texture-res", o->texture_res,
                   "With --pipeline: the resolution of C, S, displacement and N (default: the pipeline's highest)");
+  sub->add_flag("--verbose", o->verbose, "With --pipeline: print each network's wall time per head on stderr");
   sub->add_option("--out", o->out, "Output folder: mesh.obj and latent.yaml (with --count N: 0000/ ... <N-1>/)")
       ->required();
   sub->add_option("--class", o->classes, "label=value, repeatable (e.g. --class age=old --class gender=female)");

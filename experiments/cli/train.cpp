@@ -28,6 +28,7 @@ void run_train(const TrainCliOptions& o) {
     if (outcome == stages::PipelineOutcome::finished) std::cout << fs::absolute(o.out).lexically_normal().string() << "\n";
     return;
   }
+  HF_CHECK(!o.random_init, "--random-init: takes a pipeline config (configs/*/pipeline.yaml), not ", o.config);
   if (o.list_keys) {
     std::cout << format_key_table(Config::resolve_keys(o.config, o.overrides, training_schema()));
     return;
@@ -63,6 +64,9 @@ void register_train(CLI::App& app) {
   sub->add_option("--resume", o->resume, "Continue a run: 'auto' (the newest complete checkpoint of the run "
                                          "directory) or a checkpoint file");
   sub->add_option("--init", o->init, "Start a new run from another run's checkpoint weights (fine-tuning)");
+  sub->add_flag("--random-init", o->random_init,
+                "With a pipeline config: write every stage's checkpoint with freshly initialised weights, reading no "
+                "data and training nothing (for timing and smoke tests; its heads say untrained: true)");
   sub->add_flag("--quiet", o->quiet, "No status line or progress logs on stderr");
   sub->add_option("--log-level", o->log_level, "Logging threshold on stderr")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))

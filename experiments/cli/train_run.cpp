@@ -10,7 +10,8 @@
 namespace hf::cli {
 
 stages::RunFlags run_flags(const TrainCliOptions& opts) {
-  return {.out = opts.out, .resume = opts.resume, .init = opts.init, .log_level = opts.log_level, .quiet = opts.quiet};
+  return {.out = opts.out, .resume = opts.resume, .init = opts.init, .log_level = opts.log_level, .quiet = opts.quiet,
+          .random_init = opts.random_init};
 }
 
 int run_training(const Config& cfg, const TrainCliOptions& opts) {

@@ -19,6 +19,7 @@ struct TrainCliOptions {
   std::string init;                    // --init CKPT: a new run starting from another run's weights
   bool quiet = false;                  // no status line or progress logs on stderr
   std::string log_level = "info";      // trace|debug|info|warn|error|off
+  bool random_init = false;            // --random-init: a pipeline's stages untrained, no data
   bool print_run_dir = true;           // the run directory on stdout at the end (the train verb's output)
 };
 

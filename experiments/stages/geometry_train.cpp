@@ -5,6 +5,7 @@
 
 #include "experiments/stages/epochs.h"
 #include "experiments/stages/geometry_schema.h"
+#include "datasets/template/builtin_head.h"
 #include "framework/core/error.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/index.h"
@@ -131,6 +132,23 @@ void GeometryTrainer::before_checkpoint() { model_->update_class_statistics(data
 
 namespace {
 
+// --random-init: F on the built-in template with fresh weights, no labels, the "all" group at N(0, I) and the scaler
+// fitted to the template alone (mean the template, std 1 cm: StandardScaler's rule for constant features), so the
+// untrained F decodes heads around the template.
+train::UntrainedModel untrained_geometry(const Config& cfg) {
+  const data::HeadTemplate tmpl = data::builtin_head_template();
+  const mesh_vae::PartVaeConfig pc = part_vae_config(cfg);
+  const mesh_vae::TemplateHierarchy h =
+      mesh_vae::build_template_hierarchy(tmpl, pc.full_factors, pc.part_factors, pc.hierarchy_cache);
+  Generator init(seed_of(cfg), 1);  // DatasetTrainer's init stream
+  auto model = std::make_shared<mesh_vae::GeometryGenerator>(tmpl, h, pc, std::vector<mesh_vae::LabelClasses>{},
+                                                             std::vector<mesh_vae::ClassRequest>(1), init);
+  std::vector<float> v;
+  for (const auto& p : tmpl.mesh.positions) v.insert(v.end(), p.begin(), p.end());
+  model->vae().fit_scaler(Tensor::from_vector<float>(v, {1, tmpl.num_vertices(), 3}));
+  return {model, nullptr};
+}
+
 // The types the stage's sections take.
 void register_components(TypeRegistry& registry) {
   registry.add("model", "part_vae", part_vae_schema(),
@@ -144,7 +162,8 @@ const train::StageRegistrar kGeometryStage(
      .help = "the part-based mesh VAE F (geometry generator) on a prepared dataset's vertices",
      .keys = geometry_schema,
      .register_components = register_components,
-     .create = GeometryTrainer::create});
+     .create = GeometryTrainer::create,
+     .untrained = untrained_geometry});
 
 }  // namespace
 

@@ -81,7 +81,8 @@ const train::StageRegistrar kRegressionStage({.name = "regression",
                                               .help = "an MLP fitted to a fixed synthetic 2-D regression",
                                               .keys = regression_schema,
                                               .register_components = register_components,
-                                              .create = train::make_trainer<RegressionTrainer>});
+                                              .create = train::make_trainer<RegressionTrainer>,
+                                              .untrained = nullptr});  // not a pipeline stage
 
 }  // namespace
 

@@ -15,6 +15,7 @@ struct RunFlags {
   std::filesystem::path init;
   std::string log_level = "info";
   bool quiet = false;
+  bool random_init = false;  // --random-init (a pipeline only): fresh weights, no data, no training
 };
 
 train::TrainerOptions stage_trainer_options(const Config& cfg, const RunFlags& flags);

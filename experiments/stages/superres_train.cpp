@@ -4,6 +4,7 @@
 #include "experiments/stages/epochs.h"
 #include "experiments/stages/superres_schema.h"
 #include "framework/core/error.h"
+#include "framework/core/strings.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/index.h"
 #include "framework/ops/shape.h"
@@ -29,6 +30,47 @@ superres::GeneratorSpec generator_spec(const Config& cfg, int64_t scale) {
   return g;
 }
 
+// G (and D with the GAN term) of `task` as the config builds them, fresh weights from `init`.
+std::shared_ptr<superres::SuperresModel> build_superres(const Config& cfg, const superres::SuperresTask& task,
+                                                        Generator& init) {
+  const int64_t res = task.res, scale = cfg.get_int("scale");
+  const bool gan = cfg.get_double("loss.gan_weight") > 0;
+  HF_CHECK(task.patch <= res && task.patch % scale == 0, "superres: patch ", task.patch,
+           " must be at most res ", res, " and a multiple of scale ", scale);
+  HF_CHECK(!gan || task.patch % 8 == 0, "superres: the GAN term's UNetDiscriminatorSN needs patches (", task.patch,
+           ") that are multiples of 8");
+  const superres::GeneratorSpec g = generator_spec(cfg, scale);
+  std::optional<superres::UnetDiscriminatorOptions> d;
+  if (gan) d = superres::unet_discriminator_options().read(cfg.section("discriminator"));
+  auto model = std::make_shared<superres::SuperresModel>(task, g, d, init);
+  HF_CHECK((task.patch / scale) % model->G().size_multiple() == 0, "superres: input patches ", task.patch / scale,
+           " must be multiples of ", model->G().size_multiple(), " at scale ", scale);
+  return model;
+}
+
+// --random-init: the networks with fresh weights and no data; each map's channels from its name (C and A 3, the
+// others 1) and map_scale 1 (no training split to take the displacement's largest magnitude from).
+train::UntrainedModel untrained_superres(const Config& cfg) {
+  superres::SuperresTask task;
+  task.maps = cfg.get_list<std::string>("maps");
+  for (const std::string& m : task.maps) {
+    const int64_t c = m == "C" || m == "A" ? 3 : 1;
+    HF_CHECK(task.channels == 0 || task.channels == c, "superres: maps ", join(task.maps, ", "),
+             " differ in channels (one network takes maps of one channel count)");
+    task.channels = c;
+    task.map_scale.push_back(1.0);
+  }
+  task.res = cfg.get_int("res");
+  task.patch = cfg.get_int("patch") > 0 ? cfg.get_int("patch") : task.res;
+  task.blur = cfg.get_double("degradation.blur");
+  Generator init(seed_of(cfg), 1);  // DatasetTrainer's init stream
+  auto model = build_superres(cfg, task, init);
+  Generator unused(0, 0);
+  auto ema = std::make_shared<superres::SuperresEma>(model->spec().build(task.channels, task.channels, unused));
+  ema->G->load_state_dict(model->G().state_dict());
+  return {model, ema};
+}
+
 }  // namespace
 
 std::unique_ptr<SuperresTrainer> SuperresTrainer::create(const Config& cfg, train::TrainerOptions options) {
@@ -49,18 +91,8 @@ std::unique_ptr<SuperresTrainer> SuperresTrainer::create(const Config& cfg, trai
   task.res = res;
   task.patch = cfg.get_int("patch") > 0 ? cfg.get_int("patch") : res;
   task.blur = pairs.lo_from_dataset ? 0.0 : cfg.get_double("degradation.blur");
-  const bool gan = cfg.get_double("loss.gan_weight") > 0;
-  HF_CHECK(task.patch <= res && task.patch % scale == 0, "superres: patch ", task.patch,
-           " must be at most res ", res, " and a multiple of scale ", scale);
-  HF_CHECK(!gan || task.patch % 8 == 0, "superres: the GAN term's UNetDiscriminatorSN needs patches (", task.patch,
-           ") that are multiples of 8");
-  const superres::GeneratorSpec g = generator_spec(cfg, scale);
-  std::optional<superres::UnetDiscriminatorOptions> d;
-  if (gan) d = superres::unet_discriminator_options().read(cfg.section("discriminator"));
   Generator init(seed_of(cfg), 1);
-  auto model = std::make_shared<superres::SuperresModel>(task, g, d, init);
-  HF_CHECK((task.patch / scale) % model->G().size_multiple() == 0, "superres: input patches ", task.patch / scale,
-           " must be multiples of ", model->G().size_multiple(), " at scale ", scale);
+  auto model = build_superres(cfg, task, init);
   auto t = std::make_unique<SuperresTrainer>(cfg, std::move(options), std::move(pairs), std::move(model), scale);
   t->init_ = init;  // the stream as the weights left it
   return t;
@@ -191,7 +223,8 @@ const train::StageRegistrar kSuperres({.name = "superres",
                                        .create = [](const Config& cfg, train::TrainerOptions o)
                                            -> std::unique_ptr<train::Trainer> {
                                          return SuperresTrainer::create(cfg, std::move(o));
-                                       }});
+                                       },
+                                       .untrained = untrained_superres});
 
 }  // namespace
 

@@ -257,12 +257,36 @@ void register_components(TypeRegistry& registry) {
 }
 
 // create() reads the dataset first: train.epochs becomes train.steps.
+// --random-init: G and the discriminators with fresh weights, G_ema their copy; conditioned on the z_g size of the
+// geometry model `geometry=` names (the pipeline's own F), without reading a dataset.
+train::UntrainedModel untrained_texture(const Config& cfg) {
+  const stylegan2::StyleGan2Options opt = model_options(cfg);
+  int64_t z_g_dim = 0;
+  std::string geometry_sha;
+  if (opt.conditioned()) {
+    const std::filesystem::path geo = cfg.get_path("geometry");
+    HF_CHECK(!geo.empty(), "texture: model.conditioning is zg but no geometry model is given; pass geometry=CKPT");
+    const auto F = mesh_vae::GeometryGenerator::open(geo);
+    z_g_dim = F->latent_dim();
+    geometry_sha = F->params_sha256();
+  }
+  const int64_t res = cfg.get_int("res");
+  Generator init(seed_of(cfg), 1);  // DatasetTrainer's init stream
+  auto gan = std::make_shared<stylegan2::TextureGan>(opt, res, z_g_dim, geometry_sha, init);
+  Generator unused(0, 0);
+  auto ema = std::make_shared<stylegan2::TextureEma>(std::make_shared<stylegan2::TextureGenerator>(opt, res, z_g_dim,
+                                                                                                   unused));
+  ema->G->load_state_dict(gan->G->state_dict());
+  return {gan, ema};
+}
+
 const train::StageRegistrar kTextureStage(
     {.name = "texture",
      .help = "the texture generator G (M and H maps, StyleGAN2 conditioned on the geometry latent z_g)",
      .keys = texture_schema,
      .register_components = register_components,
-     .create = TextureTrainer::create});
+     .create = TextureTrainer::create,
+     .untrained = untrained_texture});
 
 }  // namespace
 

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "datasets/dataset/map_data.h"
+#include "datasets/prepare/prepare.h"
+#include "datasets/template/builtin_head.h"
 #include "framework/core/error.h"
 #include "framework/core/strings.h"
 #include "framework/ops/concat.h"
@@ -185,6 +187,39 @@ Tensor alpha_planes(const std::vector<double>& alphas, double lo, double hi, int
     const auto v = static_cast<float>((alphas[static_cast<size_t>(b)] - 0.5 * (lo + hi)) / (0.5 * (hi - lo)));
     std::fill(p + b * rows * cols, p + (b + 1) * rows * cols, v);
   }
+  return t;
+}
+
+pix2pix::TranslatorTask untrained_translator_task(const std::string& stage, const Config& cfg) {
+  const int64_t res = cfg.get_int("res");
+  pix2pix::TranslatorTask t;
+  t.stage = stage;
+  t.res = t.patch = res;
+  t.texel_cm = data::texel_length_cm(data::builtin_head_template(), 1.0, res);
+  auto unit = [](std::vector<double>& offset, std::vector<double>& scale, int64_t c) {
+    add_unit_channels(offset, scale, c);
+  };
+  if (stage == "skin_tone") {
+    const std::vector<double> range = cfg.get_list<double>("alpha.range");
+    HF_CHECK(range.size() == 2 && range[1] > range[0], "skin_tone: alpha.range must be [lo, hi] with hi > lo");
+    t.inputs = {"M", "alpha"}, t.target = "A", t.in_channels = 4, t.out_channels = 3;
+    unit(t.input_offset, t.input_scale, 3);
+    t.input_offset.push_back(0.5 * (range[0] + range[1]));
+    t.input_scale.push_back(0.5 * (range[1] - range[0]));
+    unit(t.target_offset, t.target_scale, 3);
+    return t;
+  }
+  if (stage == "reflectance") t.inputs = {"A", "H"}, t.target = "C", t.in_channels = 4, t.out_channels = 3;
+  else if (stage == "specular") t.inputs = {"C"}, t.target = "S", t.in_channels = 3, t.out_channels = 1;
+  else {
+    HF_CHECK(stage == "displacement", "translator: unknown stage '", stage, "'");
+    t.inputs = {"C"}, t.target = "displacement", t.in_channels = 3, t.out_channels = 1;
+  }
+  unit(t.input_offset, t.input_scale, t.in_channels);
+  if (t.target == "displacement") t.target_offset.assign(1, 0.0), t.target_scale.assign(1, 1.0);
+  else unit(t.target_offset, t.target_scale, t.out_channels);
+  if (cfg.has("patch") && cfg.get_int("patch") > 0) t.patch = cfg.get_int("patch");
+  HF_CHECK(t.patch <= res, stage, ": patch ", t.patch, " is larger than the maps (", res, ")");
   return t;
 }
 

@@ -33,6 +33,11 @@ struct TranslatorData {
 // Reads cfg's `data` file at `res` for `stage`; errors name the file and what is missing.
 TranslatorData read_translator_data(const std::string& stage, const Config& cfg);
 
+// --random-init: the task of `stage` without a dataset, the codings read_translator_data makes for it (unit maps to
+// [-1, 1], alpha by alpha.range) but the displacement in cm unscaled (no training split to take its largest
+// magnitude from) and the texel length of the built-in template's atlas at `res`.
+pix2pix::TranslatorTask untrained_translator_task(const std::string& stage, const Config& cfg);
+
 // The constant alpha plane(s): [B, 1, rows, cols] holding each alpha mapped from [lo, hi] to [-1, 1].
 Tensor alpha_planes(const std::vector<double>& alphas, double lo, double hi, int64_t rows, int64_t cols);
 

@@ -42,6 +42,17 @@ std::vector<Tensor> logits_of(const pix2pix::DiscriminatorOutputs& out) {
   return l;
 }
 
+// The U-Net translator of `task` with the config's G and D: fresh weights from `init`.
+std::shared_ptr<pix2pix::TranslatorModel> build_translator(const std::string& stage, const pix2pix::TranslatorTask& task,
+                                                           const Config& cfg, Generator& init) {
+  const pix2pix::UnetOptions g = pix2pix::unet_options().read(cfg.section("model"));
+  const pix2pix::PatchDiscriminatorOptions dopt = pix2pix::patch_discriminator_options().read(cfg.section("discriminator"));
+  const int64_t m = int64_t{1} << g.depth;
+  HF_CHECK(task.patch % m == 0, stage, ": the training maps (", task.patch, "^2) must be a multiple of 2^depth = ", m,
+           " (model.depth ", g.depth, ")");
+  return pix2pix::TranslatorModel::unet(task, g, dopt, init);
+}
+
 }  // namespace
 
 std::unique_ptr<TranslatorTrainer> TranslatorTrainer::create(const std::string& stage, const Config& cfg,
@@ -49,13 +60,8 @@ std::unique_ptr<TranslatorTrainer> TranslatorTrainer::create(const std::string& 
   TranslatorData d = read_translator_data(stage, cfg);
   const int64_t epochs = cfg.get_int("train.epochs");
   if (epochs > 0) options.steps = epochs * steps_per_epoch_of(d, cfg.get_int("train.batch"));
-  const pix2pix::UnetOptions g = pix2pix::unet_options().read(cfg.section("model"));
-  const pix2pix::PatchDiscriminatorOptions dopt = pix2pix::patch_discriminator_options().read(cfg.section("discriminator"));
-  const int64_t m = int64_t{1} << g.depth;
-  HF_CHECK(d.task.patch % m == 0, stage, ": the training maps (", d.task.patch, "^2) must be a multiple of 2^depth = ",
-           m, " (model.depth ", g.depth, ")");
   Generator init(seed_of(cfg), 1);
-  auto model = pix2pix::TranslatorModel::unet(d.task, g, dopt, init);
+  auto model = build_translator(stage, d.task, cfg, init);
   auto t = std::make_unique<TranslatorTrainer>(cfg, std::move(options), std::move(d), std::move(model));
   t->init_ = init;  // the stream as the weights left it
   return t;
@@ -147,6 +153,10 @@ train::Stage translator_stage(const std::string& name, const std::string& help) 
           .register_components = register_components,
           .create = [name](const Config& cfg, train::TrainerOptions o) -> std::unique_ptr<train::Trainer> {
             return TranslatorTrainer::create(name, cfg, std::move(o));
+          },
+          .untrained = [name](const Config& cfg) -> train::UntrainedModel {
+            Generator init(seed_of(cfg), 1);  // DatasetTrainer's init stream
+            return {build_translator(name, untrained_translator_task(name, cfg), cfg, init), nullptr};
           }};
 }
 

@@ -13,6 +13,12 @@
 
 namespace hf::train {
 
+// A stage's model with freshly initialised weights and no data (`train --random-init`): what its checkpoints hold as
+// the model and, when the stage keeps one, the EMA copy (null otherwise).
+struct UntrainedModel {
+  std::shared_ptr<Module> model, ema;
+};
+
 struct Stage {
   std::string name;  // the `stage:` value; runs/<name>/...
   std::string help;  // one line: `train --help` and the `stage` key's types
@@ -22,6 +28,8 @@ struct Stage {
   std::function<void(TypeRegistry&)> register_components;
   // The trainer of a resolved config (a stage may change the options: train.epochs -> steps).
   std::function<std::unique_ptr<Trainer>(const Config&, TrainerOptions)> create;
+  // The untrained model of a resolved config, without reading its dataset; empty when the stage has none.
+  std::function<UntrainedModel(const Config&)> untrained;
 
   // The components, then kind "stage" `name` (the base keys followed by keys()).
   void register_types(TypeRegistry& registry) const;

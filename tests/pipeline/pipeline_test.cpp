@@ -1,7 +1,8 @@
-// The artist workflow's pipeline (issue 14): stage `pipeline` trains F, G, G_A, G_C, G_Es and G_En in order into
-// PIPE/<stem>/ and writes PIPE/pipeline.yaml; `generate --pipeline` writes a whole head folder, `retone` changes the
-// tone and keeps geometry, M and H bit for bit, `edit` propagates an edit of H. One quick pipeline (2 steps a stage,
-// tiny widths, 32^2 maps) serves the suite.
+// The artist workflow's pipeline (issue 14): stage `pipeline` trains F, G, G_A, G_C, G_Es, G_En and the two SR
+// networks in order into PIPE/<stem>/ and writes PIPE/pipeline.yaml; `generate --pipeline` writes a whole head folder
+// (C, S, displacement and N upscaled x4 by SR), `retone` changes the tone and keeps geometry, M and H bit for bit,
+// `edit` propagates an edit of H; `--random-init` writes an untrained pipeline without data. One quick pipeline
+// (2 steps a stage, tiny widths, 32^2 maps, SR to 128^2) serves the suite.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -76,7 +77,11 @@ class PipelineTest : public test::TempDirTest {
             // leave networks that respond to their inputs beyond 16-bit rounding
             "model.depth=4", "model.ngf=4", "model.init_gain=1", "discriminator.n_layers=2", "discriminator.ndf=4", "displacement.patch=16",
             // a depth-2 G_C: local even untrained, so an edit's reach stays within its receptive field
-            "reflectance.model.depth=2"};
+            "reflectance.model.depth=2",
+            // SR (x4, trained 8^2 -> 32^2, run 32^2 -> 128^2): one narrow block each
+            "superres_colour.model.num_block=1", "superres_colour.model.num_feat=8",
+            "superres_colour.model.num_grow_ch=4", "superres_data.model.num_block=1",
+            "superres_data.model.num_feat=8", "superres_data.model.num_grow_ch=4"};
   }
 
   static test::CliResult headforge(const std::string& args) { return test::run_headforge(args, suite_); }
@@ -97,19 +102,22 @@ fs::path PipelineTest::suite_;
 
 TEST_F(PipelineTest, PipelineFileNamesEveryStageInOrder) {
   const pipeline::PipelineFile p = pipeline::read_pipeline_file(suite_ / "pipe");
-  const std::vector<std::string> stages{"geometry", "texture", "skin_tone", "reflectance", "specular", "displacement"};
-  ASSERT_EQ(p.stages.size(), stages.size());
-  for (size_t i = 0; i < stages.size(); ++i) {
-    SCOPED_TRACE(stages[i]);
-    EXPECT_EQ(p.stages[i].stage, stages[i]);
-    EXPECT_EQ(p.stages[i].name, stages[i]);  // the config's stem
-    const fs::path ck = p.checkpoint_of(stages[i]);
-    EXPECT_EQ(ck, suite_ / "pipe" / stages[i] / "checkpoints/ckpt-2.h5");
+  const std::vector<std::string> names{"geometry",     "texture",         "skin_tone",    "reflectance",
+                                       "specular",     "displacement",    "superres_colour", "superres_data"};
+  ASSERT_EQ(p.stages.size(), names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    SCOPED_TRACE(names[i]);
+    EXPECT_EQ(p.stages[i].stage, i < 6 ? names[i] : "superres");
+    EXPECT_EQ(p.stages[i].name, names[i]);  // the config's stem
+    const fs::path ck = (suite_ / "pipe" / p.stages[i].checkpoint).lexically_normal();
+    EXPECT_EQ(ck, suite_ / "pipe" / names[i] / "checkpoints/ckpt-2.h5");
     EXPECT_EQ(p.stages[i].params_sha256, io::tensors_sha256(io::load_checkpoint(ck).model.parameters));
   }
   EXPECT_EQ(p.res_G, 32);
   EXPECT_EQ(p.res_C, 32);
-  EXPECT_EQ(p.res_output, 32);
+  EXPECT_EQ(p.res_superres, std::vector<int64_t>{128});  // 32 x 4
+  EXPECT_EQ(p.res_output, 128);
+  EXPECT_FALSE(p.untrained);
   // The texture stage was conditioned on the pipeline's own F.
   const io::Checkpoint tex = io::load_checkpoint(p.checkpoint_of("texture"));
   EXPECT_NE(tex.config_yaml.find((suite_ / "pipe/geometry/checkpoints/latest.h5").string()), std::string::npos);
@@ -141,32 +149,43 @@ TEST_F(PipelineTest, BadOverridesAndConfigsAreNamed) {
 }
 
 TEST_F(PipelineTest, GenerateWritesEveryMapAndIsDeterministic) {
+  // Default: the highest resolution, SR's 128^2 for C, S, displacement and N; M, H and A at G's 32^2.
   const fs::path a = generate("a"), b = generate("b");
   for (const std::string& f : pipeline::head_map_files()) {
     SCOPED_TRACE(f);
     ASSERT_TRUE(fs::is_regular_file(a / "maps" / f));
-    EXPECT_EQ(io::probe_image(a / "maps" / f).width, 32);
+    const bool networks = f == "melanin_M.exr" || f == "detail_H.png" || f == "color_A.png";
+    EXPECT_EQ(io::probe_image(a / "maps" / f).width, networks ? 32 : 128);
+    EXPECT_EQ(io::probe_image(a / "maps" / f).height, networks ? 32 : 128);
     EXPECT_EQ(bytes_of(a / "maps" / f), bytes_of(b / "maps" / f));
   }
   for (const char* f : {"mesh.obj", "latent.yaml", "head.yaml", "preview.png", "head.glb"}) EXPECT_TRUE(fs::is_regular_file(a / f)) << f;
   const pipeline::HeadRecord r = pipeline::read_head_record(a);
   EXPECT_EQ(r.source, "generate");
   EXPECT_EQ(r.skin_tone_alpha, 1.0);
-  EXPECT_EQ(r.texture_res, 32);
+  EXPECT_EQ(r.texture_res, 128);
+  EXPECT_FALSE(r.untrained);
   EXPECT_EQ(r.pipeline_sha256, pipeline::pipeline_sha256(suite_ / "pipe"));
-  // A resolution the pipeline cannot write is named before any head is written.
-  const test::CliResult bad = headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --out '" +
-                                        (dir_ / "c").string() + "' --texture-res 128");
-  EXPECT_EQ(bad.code, 1);
-  EXPECT_NE(bad.err.find("--texture-res 128"), std::string::npos) << bad.err;
-  EXPECT_FALSE(fs::exists(dir_ / "c" / "mesh.obj"));
-  // N is the spectral normal map of the written displacement: unit vectors.
+  // N is the spectral normal map of the written (upscaled) displacement: unit vectors.
   const pipeline::HeadMaps m = pipeline::read_head_maps(a);
   const std::vector<float> n = m.derived.normal_N.to_vector<float>();
-  for (int64_t i = 0; i < 32 * 32; i += 37) {
-    const double len = std::hypot(n[i], n[1024 + i], n[2048 + i]);
-    EXPECT_NEAR(len, 1.0, 2e-4);
+  for (int64_t i = 0; i < 128 * 128; i += 373) EXPECT_NEAR(std::hypot(n[i], n[16384 + i], n[32768 + i]), 1.0, 2e-4);
+  // --texture-res at the highest resolution is the default; at G_C's (the intermediate) no SR runs.
+  const fs::path high = generate("high", "--texture-res 128"), low = generate("low", "--texture-res 32");
+  for (const std::string& f : pipeline::head_map_files()) {
+    SCOPED_TRACE(f);
+    EXPECT_EQ(bytes_of(a / "maps" / f), bytes_of(high / "maps" / f));
+    EXPECT_EQ(io::probe_image(low / "maps" / f).width, 32);
   }
+  EXPECT_EQ(pipeline::read_head_record(low).texture_res, 32);
+  EXPECT_EQ(bytes_of(a / "maps/color_A.png"), bytes_of(low / "maps/color_A.png"));
+  // A resolution the pipeline cannot write is named with those it can, before any head is written.
+  const test::CliResult bad = headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --out '" +
+                                        (dir_ / "c").string() + "' --texture-res 64");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--texture-res 64"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("32, 128"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c" / "mesh.obj"));
 }
 
 TEST_F(PipelineTest, RetoneKeepsGeometryMelaninAndDetailBitForBit) {
@@ -178,8 +197,10 @@ TEST_F(PipelineTest, RetoneKeepsGeometryMelaninAndDetailBitForBit) {
     EXPECT_EQ(bytes_of(head / f), bytes_of(out / f)) << f;
   const pipeline::HeadMaps a = pipeline::read_head_maps(head), b = pipeline::read_head_maps(out);
   EXPECT_GT(max(abs(a.derived.color_A - b.derived.color_A)).item(), 1e-3);
+  EXPECT_EQ(b.derived.reflectance_C.size(1), 128);  // through SR, as the head was made
   const pipeline::HeadRecord rec = pipeline::read_head_record(out);
   EXPECT_EQ(rec.source, "retone");
+  EXPECT_EQ(rec.texture_res, 128);
   EXPECT_EQ(rec.skin_tone_alpha, 2.5);
   EXPECT_EQ(rec.derived_from, fs::absolute(head).lexically_normal().string());
   // --alpha is required (a usage error), a folder that is not a head is named.
@@ -191,7 +212,7 @@ TEST_F(PipelineTest, RetoneKeepsGeometryMelaninAndDetailBitForBit) {
 }
 
 TEST_F(PipelineTest, EditOfTheDetailMapChangesTheReflectanceMostlyInside) {
-  const fs::path head = generate("head");
+  const fs::path head = generate("head", "--texture-res 32");
   const pipeline::HeadMaps a = pipeline::read_head_maps(head);
   // Paint a square of H (wrinkles drawn in an image editor): texels 12..19 of the 32^2 map set to 0.8.
   std::vector<float> h = a.detail_H.to_vector<float>();
@@ -228,8 +249,65 @@ TEST_F(PipelineTest, EditOfTheDetailMapChangesTheReflectanceMostlyInside) {
   EXPECT_FALSE(fs::exists(dir_ / "w"));
 }
 
+TEST_F(PipelineTest, EditThroughSuperresChangesEachMapByTheEditsDifference) {
+  const fs::path head = generate("head");  // at SR's 128^2
+  // An erase mask that covers nothing leaves H as it is: C' = C + SR(G_C(A, H)) - SR(G_C(A, H)) = C, bit for bit.
+  io::write_image(dir_ / "none.png", Tensor::zeros({1, 32, 32}));
+  const fs::path same = dir_ / "same";
+  const test::CliResult r0 = headforge("edit '" + head.string() + "' --erase-mask '" + (dir_ / "none.png").string() +
+                                       "' --out '" + same.string() + "'");
+  ASSERT_EQ(r0.code, 0) << r0.err;
+  for (const char* f : {"maps/reflectance_C.png", "maps/specular_S.png", "maps/displacement.exr", "maps/normal_N.png"})
+    EXPECT_EQ(bytes_of(head / f), bytes_of(same / f)) << f;
+  // A painted H changes the upscaled C; geometry, M and A stay.
+  std::vector<float> h = pipeline::read_head_maps(head).detail_H.to_vector<float>();
+  for (int y = 12; y < 20; ++y)
+    for (int x = 12; x < 20; ++x) h[y * 32 + x] = 0.8f;
+  io::write_image(dir_ / "painted.png", Tensor::from_vector<float>(h, {1, 32, 32}), {.format = io::PixelFormat::uint16});
+  const fs::path out = dir_ / "edited";
+  const test::CliResult r1 = headforge("edit '" + head.string() + "' --detail-map '" + (dir_ / "painted.png").string() +
+                                       "' --out '" + out.string() + "'");
+  ASSERT_EQ(r1.code, 0) << r1.err;
+  const pipeline::HeadMaps a = pipeline::read_head_maps(head), b = pipeline::read_head_maps(out);
+  EXPECT_EQ(b.derived.reflectance_C.size(1), 128);
+  EXPECT_GT(max(abs(a.derived.reflectance_C - b.derived.reflectance_C)).item(), 1e-4);
+  for (const char* f : {"mesh.obj", "maps/melanin_M.exr", "maps/color_A.png"}) EXPECT_EQ(bytes_of(head / f), bytes_of(out / f)) << f;
+}
+
+TEST_F(PipelineTest, RandomInitWritesAnUntrainedPipelineWithoutData) {
+  std::vector<std::string> o = overrides();
+  o.erase(o.begin());  // no data=
+  const fs::path pipe = dir_ / "untrained";
+  ASSERT_EQ(run_pipeline(kPipelineConfig, o, {.out = pipe, .quiet = true, .random_init = true}),
+            PipelineOutcome::finished);
+  const pipeline::PipelineFile p = pipeline::read_pipeline_file(pipe);
+  EXPECT_TRUE(p.untrained);
+  ASSERT_EQ(p.stages.size(), 8u);
+  for (const pipeline::PipelineStage& s : p.stages) {
+    SCOPED_TRACE(s.name);
+    const io::Checkpoint ck = io::load_checkpoint(pipe / s.checkpoint);
+    EXPECT_EQ(ck.step, 0);
+    EXPECT_EQ(s.params_sha256, io::tensors_sha256(ck.model.parameters));
+    EXPECT_TRUE(fs::is_regular_file(pipe / s.name / "config.yaml"));
+  }
+  EXPECT_EQ(p.res_output, 128);
+  // Its heads are complete and say untrained.
+  const fs::path head = dir_ / "head";
+  const test::CliResult r = headforge("generate --pipeline '" + pipe.string() + "' --out '" + head.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(pipeline::read_head_record(head).untrained);
+  EXPECT_NE(bytes_of(head / "head.yaml").find("untrained: true"), std::string::npos);
+  EXPECT_EQ(io::probe_image(head / "maps/reflectance_C.png").width, 128);
+  // A folder that holds a pipeline's checkpoints is refused; --random-init takes a pipeline config.
+  test::expect_error([&] { run_pipeline(kPipelineConfig, o, {.out = pipe, .quiet = true, .random_init = true}); },
+                     {"--random-init", "holds checkpoints already"});
+  const test::CliResult one = headforge("train '" + (kRoot / "configs/small/texture.yaml").string() + "' --random-init");
+  EXPECT_EQ(one.code, 1);
+  EXPECT_NE(one.err.find("takes a pipeline config"), std::string::npos) << one.err;
+}
+
 TEST_F(PipelineTest, EraseMaskSetsTheDetailToTheSurroundingLevel) {
-  const fs::path head = generate("head");
+  const fs::path head = generate("head", "--texture-res 32");
   // A painted H that rises left to right (64^2, resampled to 32^2), and a mask over its middle square.
   std::vector<float> ramp(64 * 64), mask(64 * 64, 0.f);
   for (int y = 0; y < 64; ++y)
