@@ -4,7 +4,8 @@
 # and the paper-size one (512, 1024; 4096 is extrapolated, see below). Per head: the whole `generate` process
 # (loading every network, F, G, the translators, SR, normals, the maps, preview.png, head.glb) by /usr/bin/time -v,
 # and generate --verbose's per-step breakdown, with the machine's load beside each.
-#   bash experiments/pipeline_timing.sh [WORKDIR] [small|paper|all]      (default /tmp/pipeline-timing, all)
+#   bash experiments/pipeline_timing.sh [WORKDIR] [small|paper|tiles|all]      (default /tmp/pipeline-timing, all;
+#   tiles: only the 4k networks' one-tile timing, on a paper pipeline WORKDIR/paper already written)
 # The paper pipeline at 4096² runs RRDBNet (23 blocks) over 3 x 64 input tiles of 128² (~110 TFLOP, an hour or more
 # on 2 cores): by default it is not run; the script times one tile of the 4k network (`maps upscale` on a 128² map, pad
 # 10 as the pipeline runs it) and the figure extrapolates level 2 as 3 x 64 x that. PAPER_4K_FULL=1 runs it.
@@ -36,6 +37,8 @@ pipeline() {  # pipeline SIZE RES...
 if [ "$WHAT" = small ] || [ "$WHAT" = all ]; then pipeline small 64 256; fi
 if [ "$WHAT" = paper ] || [ "$WHAT" = all ]; then
   if [ "${PAPER_4K_FULL:-0}" = 1 ]; then pipeline paper 512 1024 4096; else pipeline paper 512 1024; fi
+fi
+if [ "$WHAT" = paper ] || [ "$WHAT" = tiles ] || [ "$WHAT" = all ]; then
   # One 128² input tile through each 4k network (a 128² map is one tile; the pad is clipped at its border, so this is
   # a lower bound of an inner tile's 148² padded work: the figure scales it by (148/128)²).
   python3 - <<'PY'

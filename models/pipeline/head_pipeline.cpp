@@ -110,7 +110,8 @@ std::vector<int64_t> HeadPipeline::output_resolutions() const {
 
 Tensor HeadPipeline::upscale(const std::string& map, const Tensor& x, int64_t texture_res) const {
   check_map(x, channels_of(map), ("superres: " + map).c_str());
-  if (texture_res == output_resolutions().front()) return x;
+  // At G_C's resolution no SR runs; a map another network wrote larger (the paper's G_En at 1024²) is resampled.
+  if (texture_res == output_resolutions().front()) return resampled(x, texture_res);
   Tensor y = x;
   for (const SuperresLevel& level : levels_) {
     if (level.res > texture_res) break;

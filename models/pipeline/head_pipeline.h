@@ -62,7 +62,8 @@ class HeadPipeline {
   // The SR chain on one of superres_map_names() (values in the map's units, [C, r, r]) up to `texture_res`: each
   // level below or at it whose resolution the map has not reached runs the level's network for the map, the map
   // first resampled (bicubic, antialiased when shrinking) to the network's input resolution when it is not there;
-  // a map already at a level's resolution skips it. C and S are clamped to [0, 1]. At G_C's resolution: unchanged.
+  // a map already at a level's resolution skips it. C and S are clamped to [0, 1]. At G_C's resolution no network
+  // runs and the map is only resampled to it when another size (the paper's G_En writes 1024²).
   Tensor upscale(const std::string& map, const Tensor& x, int64_t texture_res) const;
 
   // Everything after M and H; `texture_res` one of output_resolutions() (hf::Error listing them otherwise).

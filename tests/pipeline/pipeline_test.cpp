@@ -144,6 +144,17 @@ TEST_F(PipelineTest, BadOverridesAndConfigsAreNamed) {
                                  << "]\n";
   test::expect_error([&] { plan_pipeline(dir_ / "p.yaml", {"data=x.h5"}, dir_); },
                      {"0 geometry configs", "exactly one"});
+  // The SR levels are checked before anything trains: one without a network for S is named.
+  {
+    std::ofstream sr(dir_ / "sr.yaml");
+    sr << "stage: pipeline\nstages: [";
+    for (const char* c : {"geometry", "texture", "skin_tone", "reflectance", "specular", "displacement"})
+      sr << (kRoot / "configs/small" / (std::string(c) + ".yaml")).string() << ", ";
+    sr << (kRoot / "configs/small/superres_colour.yaml").string() << "]\n";
+  }
+  test::expect_error([&] { plan_pipeline(dir_ / "sr.yaml", {"data=x.h5"}, dir_); }, {"0 networks for S", "superres"});
+  // The paper-size pipeline plans: its SR chain reaches 1024 and 4096.
+  EXPECT_NO_THROW(plan_pipeline(kRoot / "configs/paper/pipeline.yaml", {"data=x.h5"}, dir_));
   EXPECT_TRUE(is_pipeline_config(kPipelineConfig));
   EXPECT_FALSE(is_pipeline_config(kRoot / "configs/small/texture.yaml"));
 }
@@ -278,7 +289,7 @@ TEST_F(PipelineTest, RandomInitWritesAnUntrainedPipelineWithoutData) {
   std::vector<std::string> o = overrides();
   o.erase(o.begin());  // no data=
   const fs::path pipe = dir_ / "untrained";
-  ASSERT_EQ(run_pipeline(kPipelineConfig, o, {.out = pipe, .quiet = true, .random_init = true}),
+  ASSERT_EQ(run_pipeline(kPipelineConfig, o, {.out = pipe, .resume = "", .init = "", .quiet = true, .random_init = true}),
             PipelineOutcome::finished);
   const pipeline::PipelineFile p = pipeline::read_pipeline_file(pipe);
   EXPECT_TRUE(p.untrained);
@@ -299,7 +310,7 @@ TEST_F(PipelineTest, RandomInitWritesAnUntrainedPipelineWithoutData) {
   EXPECT_NE(bytes_of(head / "head.yaml").find("untrained: true"), std::string::npos);
   EXPECT_EQ(io::probe_image(head / "maps/reflectance_C.png").width, 128);
   // A folder that holds a pipeline's checkpoints is refused; --random-init takes a pipeline config.
-  test::expect_error([&] { run_pipeline(kPipelineConfig, o, {.out = pipe, .quiet = true, .random_init = true}); },
+  test::expect_error([&] { run_pipeline(kPipelineConfig, o, {.out = pipe, .resume = "", .init = "", .quiet = true, .random_init = true}); },
                      {"--random-init", "holds checkpoints already"});
   const test::CliResult one = headforge("train '" + (kRoot / "configs/small/texture.yaml").string() + "' --random-init");
   EXPECT_EQ(one.code, 1);
