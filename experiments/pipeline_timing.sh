@@ -22,7 +22,7 @@ timed() {  # timed LABEL CMD...: wall time and peak RSS of CMD, its stderr kept,
   echo "== $label ($(uptime | sed 's/.*load/load/'))"
   /usr/bin/time -v "$@" 2> "$label.time" > "$label.out" || { cat "$label.time"; exit 1; }
   grep -E "^headforge: .*: .* s$" "$label.time" | sed 's/^headforge: [^:]*: /   /' || true
-  grep -E "Elapsed \(wall|Maximum resident" "$label.time"
+  grep -E "User time|System time|Elapsed \(wall|Maximum resident" "$label.time"
 }
 pipeline() {  # pipeline SIZE RES...
   local size="$1"
