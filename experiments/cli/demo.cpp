@@ -2,9 +2,13 @@
 // design.md §1 "Newcomer"; issue 14): synth a small biophysical scan set on the built-in template -> prepare it into
 // an HDF5 dataset -> train the small pipeline (configs/small/pipeline.yaml: F, G, G_A, G_C, G_Es, G_En, --epochs
 // each) -> four heads of different classes -> a retone strip of five alphas -> an edit (the beard region erased
-// from H) -> a turntable render -> index.html showing them with their glTF files. Everything lands in --out
-// (default demo-out/).
+// from H) -> a turntable render -> when ../shared/data is present, the paper's own use case: the Lee Perry-Smith
+// scan (real, CC BY 3.0) imported, prepared, made a head folder (generate --subject) and its beard erased from H
+// (edit --erase-mask) -> index.html showing them with their glTF files. Everything lands in --out (default
+// demo-out/). A progress line a step on stderr, with the time so far; on a terminal each training stage shows its own
+// status line with an ETA.
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,8 +17,11 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "datasets/dataset/map_data.h"
 #include "datasets/prepare/prepare.h"
+#include "datasets/scan_set/import_scan.h"
 #include "datasets/synth/synth.h"
 #include "datasets/template/load_template.h"
 #include "experiments/cli/verbs.h"
@@ -38,6 +45,7 @@ struct DemoOptions {
   int64_t epochs = 4;
   uint64_t seed = 1;
   bool quiet = false;
+  std::string shared;  // the shared data folder (default: ../shared beside the source tree), "none" to skip
 };
 
 // configs/ lives in the source tree: beside the binary's folder (build/..), else under the working directory.
@@ -49,6 +57,38 @@ fs::path small_config(const std::string& name) {
     if (fs::is_regular_file(p, ec)) return p;
   }
   HF_FAIL("demo: cannot find configs/small/", name, " (run the demo from the source tree, or keep build/ inside it)");
+}
+
+// The Lee Perry-Smith scan's folder under --shared (or $HEADFORGE_SHARED, or ../shared beside the source tree);
+// empty when absent.
+fs::path lee_perry_smith(const std::string& shared) {
+  std::error_code ec;
+  if (shared == "none") return {};
+  std::vector<fs::path> roots;
+  if (!shared.empty()) {
+    roots.push_back(shared);
+  } else {
+    if (const char* env = std::getenv("HEADFORGE_SHARED")) roots.push_back(env);  // as the tests find it
+    const fs::path source = small_config("pipeline.yaml").parent_path().parent_path().parent_path();
+    roots.push_back(source / ".." / "shared");
+  }
+  for (const fs::path& r : roots) {
+    const fs::path d = r / "data" / "lee-perry-smith";
+    if (fs::is_regular_file(d / "LeePerrySmith.obj", ec)) return fs::absolute(d).lexically_normal();
+  }
+  HF_CHECK(shared.empty(), "demo: --shared '", shared, "' holds no data/lee-perry-smith/LeePerrySmith.obj");
+  return {};
+}
+
+// The licence text, as experiments/skin_statistics.sh passes it: the file without carriage returns, trimmed.
+std::string read_licence(const fs::path& file) {
+  std::ifstream in(file);
+  HF_CHECK(in, "demo: cannot read the scan's licence '", file.string(), "'");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), out;
+  for (char c : text)
+    if (c != '\r') out += c;
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  return out;
 }
 
 constexpr const char* kDemoMarker = ".headforge-demo";
@@ -74,6 +114,7 @@ void run_verb(const std::vector<std::string>& args) {
   register_retone(app);
   register_edit(app);
   register_render(app);
+  register_export(app);
   std::vector<std::string> words{"headforge"};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -83,6 +124,12 @@ void run_verb(const std::vector<std::string>& args) {
   } catch (const CLI::ParseError& e) {
     HF_FAIL("demo: headforge ", join(args, " "), ": ", e.what());
   }
+}
+
+std::string format_seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", s);
+  return buf;
 }
 
 std::string html_escape(const std::string& s) {
@@ -110,9 +157,17 @@ void run_demo(const DemoOptions& o) {
   HF_CHECK(fs::is_directory(out), "demo: cannot create --out '", o.out, "' (", ec.message(), ")");
   std::ofstream(marker) << "made by headforge demo; the next demo with this --out replaces this folder\n";
   Stopwatch clock;
-  auto say = [&](const std::string& line) {
-    if (!o.quiet) std::fprintf(stderr, "demo: %s\n", line.c_str());
+  const fs::path lps = lee_perry_smith(o.shared);
+  const int steps = lps.empty() ? 6 : 7;
+  int step = 0;
+  double elapsed = 0;
+  auto say = [&](const std::string& line, double seconds) {
+    elapsed += seconds;
+    if (!o.quiet) std::fprintf(stderr, "demo [%d/%d] %s (%.1f s so far)\n", ++step, steps, line.c_str(), elapsed);
   };
+  if (!o.quiet)
+    std::fprintf(stderr, "demo: %d steps; training the pipeline takes most of the time%s\n", steps,
+                 ::isatty(STDERR_FILENO) ? " (each stage shows its ETA)" : "");
 
   // 1. The embedded default: a SYNTHETIC scan set on the built-in template (issue 5).
   data::SynthOptions so;
@@ -123,27 +178,29 @@ void run_demo(const DemoOptions& o) {
   const data::ScanSet set = data::synthesize(so, tmpl, out / "scans");
   const double t_synth = clock.lap();
   say("synthesised " + std::to_string(set.subjects.size()) + " subjects at " + std::to_string(o.res) + "^2 in " +
-      std::to_string(t_synth) + " s -> " + (out / "scans").string());
+      format_seconds(t_synth) + " -> " + (out / "scans").string(), t_synth);
 
   // 2. Prepare: aligned vertices, C/A/H/M/S/N/displacement maps, masks, split, PCA, into one HDF5 file.
   data::PrepareOptions po;
   po.resolutions = {o.res};
   data::prepare_dataset(out / "scans", out / "dataset.h5", po);
   const double t_prepare = clock.lap();
-  say("prepared " + (out / "dataset.h5").string() + " in " + std::to_string(t_prepare) + " s");
+  say("prepared " + (out / "dataset.h5").string() + " in " + format_seconds(t_prepare), t_prepare);
 
-  // 3. The small pipeline, every stage for --epochs epochs: F, G, G_A, G_C, G_Es, G_En (a progress line per stage).
+  // 3. The small pipeline, every stage for --epochs epochs: F, G, G_A, G_C, G_Es, G_En (a progress line per stage;
+  // on a terminal the trainers' status lines, each with the stage's ETA, at log level info).
   const fs::path pipe = fs::absolute(out / "pipeline");
+  const std::string log_level = o.quiet ? "off" : ::isatty(STDERR_FILENO) ? "info" : "warn";
   const auto outcome = stages::run_pipeline(
       small_config("pipeline.yaml"),
       {"data=" + fs::absolute(out / "dataset.h5").string(), "res=" + std::to_string(o.res),
        "train.epochs=" + std::to_string(o.epochs), "run.seed=" + std::to_string(o.seed)},
-      {.out = pipe, .resume = "", .init = "", .log_level = o.quiet ? "off" : "warn", .quiet = o.quiet});
+      {.out = pipe, .resume = "", .init = "", .log_level = log_level, .quiet = o.quiet});
   HF_CHECK(outcome == stages::PipelineOutcome::finished, "demo: the pipeline's training was interrupted (continue "
            "it with headforge train configs/small/pipeline.yaml ... --out ", pipe.string(), " --resume auto)");
   const double t_train = clock.lap();
-  say("trained the small pipeline for " + std::to_string(o.epochs) + " epochs a stage in " + std::to_string(t_train) +
-      " s -> " + pipe.string());
+  say("trained the small pipeline for " + std::to_string(o.epochs) + " epochs a stage in " + format_seconds(t_train) +
+      " -> " + pipe.string(), t_train);
 
   // 4. Four heads of different classes (each with maps, head.yaml, preview.png, head.glb).
   const std::vector<std::vector<std::string>> classes{{"age=adult", "gender=female", "ethnicity=g1"},
@@ -160,7 +217,7 @@ void run_demo(const DemoOptions& o) {
     heads.push_back(dir);
   }
   const double t_generate = clock.lap();
-  say("generated " + std::to_string(heads.size()) + " heads in " + std::to_string(t_generate) + " s");
+  say("generated " + std::to_string(heads.size()) + " heads in " + format_seconds(t_generate), t_generate);
 
   // 5. A retone strip of five alphas of the first head, and an edit: the second head's beard region erased from H.
   const std::vector<std::string> alphas{"0.5", "0.75", "1", "1.5", "2.5"};
@@ -178,6 +235,39 @@ void run_demo(const DemoOptions& o) {
   const fs::path edited = out / "edit" / "head1_no_beard";
   run_verb({"edit", heads[1].string(), "--erase-mask", (out / "beard_mask.png").string(), "--out", edited.string()});
   const double t_edit = clock.lap();
+  say("retoned head 0 at " + std::to_string(alphas.size()) + " alphas, rendered its turntable, erased head 1's beard "
+      "region in " + format_seconds(t_edit), t_edit);
+
+  // 6. The paper's own use case (§5.3): a real scan's beard erased from its H and C, S, displacement, N re-derived.
+  const fs::path real = out / "real_scan", real_head = real / "head", real_edit = real / "head_no_beard";
+  std::string attribution;
+  double t_real = 0;
+  if (!lps.empty()) {
+    data::ImportOptions io_;
+    io_.mesh = lps / "LeePerrySmith.obj";
+    io_.C = lps / "Map-COL.jpg";
+    io_.S = lps / "Map-SPEC.jpg";
+    io_.N = lps / "Infinite-Level_02_Tangent_SmoothUV.jpg";  // displacement integrated from N by prepare
+    io_.scale = "3.5";  // scene units to cm: the bust spans 8.55 units, 30 cm
+    io_.attribution = attribution = read_licence(lps / "LeePerrySmith_License.txt");
+    io_.out = real / "scan";
+    data::import_scan(io_);
+    data::PrepareOptions rp;
+    rp.resolutions = {o.res};
+    rp.progress = false;
+    data::prepare_dataset(real / "scan", real / "scan.h5", rp);
+    run_verb({"generate", "--pipeline", pipe.string(), "--subject", (real / "scan.h5").string(), "--id",
+              "LeePerrySmith", "--out", real_head.string()});
+    run_verb({"edit", real_head.string(), "--erase-mask", (real_head / "masks" / "beard.png").string(), "--out",
+              real_edit.string()});
+    for (const fs::path& d : {real_head, real_edit})
+      run_verb({"render", d.string(), "--view", "three-quarter", "--size", "384", "384", "--out",
+                (d / "three_quarter.png").string()});
+    t_real = clock.lap();
+    say("imported the Lee Perry-Smith scan (CC BY 3.0), made its head folder and erased its beard in " +
+            format_seconds(t_real) + " -> " + real.string(),
+        t_real);
+  }
 
   // 6. index.html: every picture with its glTF beside it.
   std::ostringstream html;
@@ -197,16 +287,33 @@ void run_demo(const DemoOptions& o) {
   html << "<h2>Turntable</h2><img src='turntable.png'>\n<h2>Edit: the beard region erased from H</h2>\n";
   figure(heads[1], "before");
   figure(edited, "after");
+  if (!lps.empty()) {
+    html << "<h2>The paper's own use case: a real scan's beard erased</h2>\n<p>The Lee Perry-Smith scan (real data), "
+         << "prepared at " << o.res << "&sup2;, made a head folder with <code>generate --subject</code>; its detail map H "
+         << "set to the surrounding skin's level inside the beard mask (<code>edit --erase-mask</code>, the mask from 3D "
+         << "positions), and C, S, displacement and N re-derived by the networks' differences.</p>\n";
+    figure(real_head, "real scan, before");
+    figure(real_edit, "beard erased");
+    for (const auto& [d, caption] : {std::pair{real_head, "before, three-quarter"}, std::pair{real_edit, "after"}})
+      html << "<figure style='display:inline-block'><img src='" << (fs::relative(d, out) / "three_quarter.png").string()
+           << "' width=256><figcaption>" << caption << "</figcaption></figure>\n";
+    html << "<p><small>" << html_escape(attribution) << " Changed: resampled to " << o.res << "&sup2;, re-lit, and "
+         << "its beard erased by headforge.</small></p>\n";
+  }
   train::write_file_atomic(out / "index.html", html.str());
 
-  std::printf("demo (SYNTHETIC data): synth %.1f s, prepare %.1f s, train %.1f s, generate %.1f s, retone+edit %.1f s\n",
-              t_synth, t_prepare, t_train, t_generate, t_edit);
+  say("wrote " + (out / "index.html").string(), clock.lap());
+  std::printf("demo (SYNTHETIC data): synth %.1f s, prepare %.1f s, train %.1f s, generate %.1f s, retone+edit %.1f s"
+              ", real scan %.1f s\n", t_synth, t_prepare, t_train, t_generate, t_edit, t_real);
   std::printf("  scan set:  %s (%zu subjects, %lld^2 maps)\n", (out / "scans").string().c_str(), set.subjects.size(),
               static_cast<long long>(o.res));
   std::printf("  dataset:   %s\n", (out / "dataset.h5").string().c_str());
   std::printf("  pipeline:  %s\n", (pipe / "pipeline.yaml").string().c_str());
   std::printf("  heads:     %s (4 classes), %s (5 alphas), %s\n", (out / "heads").string().c_str(),
               (out / "retone").string().c_str(), edited.string().c_str());
+  if (!lps.empty())
+    std::printf("  real scan: %s (Lee Perry-Smith, CC BY 3.0) -> %s\n", real_head.string().c_str(),
+                real_edit.string().c_str());
   std::printf("  open:      %s\n", (out / "index.html").string().c_str());
 }
 
@@ -225,6 +332,9 @@ void register_demo(CLI::App& app) {
   sub->add_option("--epochs", opts->epochs, "Training epochs of every stage (train.epochs)")->capture_default_str();
   sub->add_option("--seed", opts->seed, "Seed of every step")->capture_default_str();
   sub->add_flag("--quiet", opts->quiet, "No progress lines on stderr");
+  sub->add_option("--shared", opts->shared,
+                  "The shared data folder holding data/lee-perry-smith (default: ../shared beside the source tree, "
+                  "used when present); none: skip the real scan");
   sub->callback([opts] { run_demo(*opts); });
 }
 

@@ -11,6 +11,7 @@
 // --pipeline PIPE (in place of --geometry) takes F and G from a trained pipeline and derives every other map through
 // its translators (paper Fig. 2: A = G_A(M, alpha), C = G_C(A, H), S, displacement, N), writing the head folder of
 // models/pipeline/head_folder.h (maps/, head.yaml, preview.png as the render verb draws it, head.glb).
+// --pipeline PIPE --subject DATA.h5 --id ID writes the head folder of a prepared dataset's subject (subject_head.h).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/cli/subject_head.h"
 #include "experiments/cli/verbs.h"
 #include "framework/core/error.h"
 #include "framework/io/mesh/mesh.h"
@@ -269,7 +271,21 @@ void register_generate(CLI::App& app) {
   sub->add_option("--texture-truncation", o->texture_truncation, "Texture truncation psi (1: none; 0: w_avg)")
       ->capture_default_str();
   texture->excludes(pipe);
-  sub->callback([o, count] {
+  auto subject = std::make_shared<SubjectHeadOptions>();
+  auto* from_subject = sub->add_option("--subject", subject->subject,
+                  "With --pipeline: a prepared dataset (headforge prepare) whose subject --id becomes the head, in place "
+                  "of the generators (its mesh and maps as prepared; any template)");
+  auto* id = sub->add_option("--id", subject->id, "With --subject: the subject's id in the dataset");
+  from_subject->needs(pipe)->needs(id);
+  id->needs(from_subject);
+  for (const char* flag : {"--class", "--count", "--from", "--resample-part", "--alpha", "--seed", "--truncation",
+                           "--texture-truncation", "--preview"})
+    from_subject->excludes(sub->get_option(flag));
+  sub->callback([o, count, subject] {
+    if (!subject->subject.empty()) {
+      subject->pipeline = o->pipeline, subject->out = o->out, subject->texture_res = o->texture_res;
+      return write_subject_head(*subject);
+    }
     if (o->geometry.empty() && o->pipeline.empty()) throw CLI::RequiredError("--geometry or --pipeline");
     o->count_given = count->count() > 0;
     run_generate(*o);

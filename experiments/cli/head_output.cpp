@@ -29,12 +29,12 @@ SourceHead open_head(const fs::path& dir) {
   return h;
 }
 
-void write_derived_head(const SourceHead& src, const fs::path& out, const pipeline::DerivedMaps& derived,
-                        pipeline::HeadRecord record, const Tensor& detail_map) {
+void write_head_folder_atomically(const fs::path& out, const std::function<void(const fs::path&)>& fill,
+                                  const fs::path& source) {
   std::error_code ec;
   const fs::path target = fs::absolute(out).lexically_normal();
-  HF_CHECK(target != fs::absolute(src.dir).lexically_normal(), "--out '", out.string(), "': the head itself (write the "
-           "result to another folder)");
+  HF_CHECK(source.empty() || target != fs::absolute(source).lexically_normal(), "--out '", out.string(),
+           "': the head itself (write the result to another folder)");
   HF_CHECK(!fs::exists(target, ec) || (fs::is_directory(target, ec) && fs::is_empty(target, ec)), "--out '",
            out.string(), "' already exists and is not empty");
   const fs::path parent = target.parent_path();
@@ -45,18 +45,7 @@ void write_derived_head(const SourceHead& src, const fs::path& out, const pipeli
   fs::remove_all(tmp, ec);
   try {
     fs::create_directories(tmp / "maps");
-    for (const char* f : {"mesh.obj", "latent.yaml", "maps/melanin_M.exr", "maps/detail_H.png"})
-      if (fs::exists(src.dir / f)) fs::copy_file(src.dir / f, tmp / f, fs::copy_options::overwrite_existing);
-    if (detail_map.defined())
-      io::write_image(tmp / "maps/detail_H.png", detail_map, {.format = io::PixelFormat::uint16});
-    pipeline::write_derived_maps(tmp, derived);
-    record.derived_from = fs::absolute(src.dir).lexically_normal().string();
-    record.maps = pipeline::head_map_files();
-    record.pipeline = fs::absolute(src.pipeline->path()).lexically_normal().string();
-    record.pipeline_sha256 = pipeline::pipeline_sha256(src.pipeline->path());
-    pipeline::write_head_record(tmp, record);
-    render::write_head_render(tmp, tmp / "preview.png");
-    render::write_head_glb(tmp, tmp / "head.glb");
+    fill(tmp);
     if (fs::exists(target)) fs::remove(target);
     fs::rename(tmp, target);
   } catch (const fs::filesystem_error& e) {
@@ -66,6 +55,32 @@ void write_derived_head(const SourceHead& src, const fs::path& out, const pipeli
     fs::remove_all(tmp, ec);
     throw;
   }
+}
+
+void write_head_views(const fs::path& dir) {
+  render::write_head_render(dir, dir / "preview.png");
+  render::write_head_glb(dir, dir / "head.glb");
+}
+
+void write_derived_head(const SourceHead& src, const fs::path& out, const pipeline::DerivedMaps& derived,
+                        pipeline::HeadRecord record, const Tensor& detail_map) {
+  write_head_folder_atomically(
+      out,
+      [&](const fs::path& tmp) {
+        for (const char* f : {"mesh.obj", "latent.yaml", "maps/melanin_M.exr", "maps/detail_H.png"})
+          if (fs::exists(src.dir / f)) fs::copy_file(src.dir / f, tmp / f, fs::copy_options::overwrite_existing);
+        if (fs::is_directory(src.dir / "masks")) fs::copy(src.dir / "masks", tmp / "masks", fs::copy_options::recursive);
+        if (detail_map.defined())
+          io::write_image(tmp / "maps/detail_H.png", detail_map, {.format = io::PixelFormat::uint16});
+        pipeline::write_derived_maps(tmp, derived);
+        record.derived_from = fs::absolute(src.dir).lexically_normal().string();
+        record.maps = pipeline::head_map_files();
+        record.pipeline = fs::absolute(src.pipeline->path()).lexically_normal().string();
+        record.pipeline_sha256 = pipeline::pipeline_sha256(src.pipeline->path());
+        pipeline::write_head_record(tmp, record);
+        write_head_views(tmp);
+      },
+      src.dir);
 }
 
 }  // namespace hf::cli

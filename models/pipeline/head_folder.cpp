@@ -113,6 +113,10 @@ void write_head_record(const fs::path& dir, const HeadRecord& r) {
     e << YAML::Key << "derived_from" << YAML::Value << YAML::DoubleQuoted << r.derived_from;
   if (!r.attribution.empty())
     e << YAML::Key << "attribution" << YAML::Value << YAML::DoubleQuoted << r.attribution;
+  if (!r.dataset.empty()) e << YAML::Key << "dataset" << YAML::Value << YAML::DoubleQuoted << r.dataset;
+  if (!r.subject.empty()) e << YAML::Key << "subject" << YAML::Value << YAML::DoubleQuoted << r.subject;
+  if (!r.template_name.empty()) e << YAML::Key << "template" << YAML::Value << YAML::DoubleQuoted << r.template_name;
+  if (!r.template_hash.empty()) e << YAML::Key << "template_hash" << YAML::Value << r.template_hash;
   if (r.untrained) e << YAML::Key << "untrained" << YAML::Value << true;
   e << YAML::Key << "maps" << YAML::Value << YAML::BeginSeq;
   for (const std::string& m : r.maps) e << ("maps/" + m);
@@ -149,6 +153,10 @@ HeadRecord read_head_record(const fs::path& dir) {
     r.pipeline_sha256 = str("pipeline_sha256");
     r.derived_from = str("derived_from");
     r.attribution = str("attribution");
+    r.dataset = str("dataset");
+    r.subject = str("subject");
+    r.template_name = str("template");
+    r.template_hash = str("template_hash");
     r.untrained = root["untrained"] && root["untrained"].as<bool>();
     if (root["maps"])
       for (const auto& m : root["maps"]) {

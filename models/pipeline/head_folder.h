@@ -9,6 +9,8 @@
 //   maps/specular_S.png    1 channel 16-bit, linear [0, 1]            the texture resolution
 //   maps/displacement.exr  1 channel float, cm                       the texture resolution
 //   maps/normal_N.png      3 channels 16-bit, (n + 1) / 2, OpenGL     the texture resolution
+// A head made from a dataset's subject (`generate --subject`) has no latent.yaml (no network made its geometry) and
+// also masks/beard.png (8-bit grey, white = beard, at H's resolution: what `edit --erase-mask` takes).
 #pragma once
 
 #include <cstdint>
@@ -43,6 +45,9 @@ struct HeadRecord {
   std::string pipeline_sha256;  // of its bytes
   std::string derived_from;     // retone / edit: the head folder it was made from
   std::string attribution;      // a real scan's licence line (CC BY), carried into exports
+  std::string dataset;          // generate --subject: the prepared dataset (absolute) ...
+  std::string subject;          // ... and the subject's id in it
+  std::string template_name, template_hash;  // the mesh's template (--subject: the dataset's, any topology)
   bool untrained = false;       // the pipeline was written with --random-init
   std::vector<std::string> maps;  // the files under maps/, in the order above
 };

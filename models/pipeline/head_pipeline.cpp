@@ -138,7 +138,9 @@ DerivedMaps HeadPipeline::derive_edit(const DerivedMaps& before, const Tensor& c
   out.reflectance_C = clamp(before.reflectance_C + (c1 - c0), 0.0, 1.0);
   out.specular_S = clamp(before.specular_S + (specular_map(c1) - specular_map(c0)), 0.0, 1.0);
   out.displacement = before.displacement + (displacement_map(c1) - displacement_map(c0));
-  out.normal_N = normal_map(out.displacement);
+  // N changes by the difference of the normals too, renormalised: a scan's own N keeps what the edit did not touch.
+  const Tensor n = before.normal_N + (normal_map(out.displacement) - normal_map(before.displacement));
+  out.normal_N = n / sqrt(clamp(sum(n * n, {0}, true), 1e-12, 1e30));
   return out;
 }
 

@@ -51,7 +51,7 @@ class HeadPipeline {
   DerivedMaps derive(const Tensor& melanin_map, const Tensor& detail_map, double skin_tone_alpha,
                      int64_t texture_res) const;
   // The derived maps of an edit: each map changes by its network's difference, C' = C + G_C(A', H') - G_C(A, H),
-  // and likewise S and the displacement (N recomputed from the new displacement), so texels no network made keep
+  // and likewise S, the displacement and N (N + n(D') - n(D), renormalised), so texels no network made keep
   // what the edit did not touch. `before` holds the head's current maps (at texture_res).
   DerivedMaps derive_edit(const DerivedMaps& before, const Tensor& color_map, const Tensor& detail_map,
                           const Tensor& edited_color_map, const Tensor& edited_detail_map) const;

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "tests/support/cli_run.h"
+#include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
 
 namespace hf {
@@ -29,6 +30,14 @@ TEST_F(DemoCli, RunsTheWholeWorkflow) {
   const std::string html = test::slurp(dir_ / "out/index.html");
   EXPECT_NE(html.find("SYNTHETIC"), std::string::npos);
   EXPECT_NE(html.find("heads/head2/head.glb"), std::string::npos);
+  // With ../shared present, the paper's own use case: the real scan's head folder and its beard erased, credited.
+  if (test::shared_dir()) {
+    for (const char* f : {"out/real_scan/scan.h5", "out/real_scan/head/head.glb", "out/real_scan/head/masks/beard.png",
+                          "out/real_scan/head_no_beard/preview.png", "out/real_scan/head_no_beard/three_quarter.png"})
+      EXPECT_TRUE(std::filesystem::exists(dir_ / f)) << f;
+    EXPECT_NE(html.find("Lee Perry-Smith is licensed under a Creative Commons Attribution 3.0"), std::string::npos);
+    EXPECT_NE(test::slurp(dir_ / "out/real_scan/head_no_beard/head.yaml").find("triplegangers"), std::string::npos);
+  }
   // A non-empty folder the demo did not make is refused, and left as it was.
   std::filesystem::create_directories(dir_ / "mine");
   std::ofstream(dir_ / "mine" / "notes.txt") << "keep me";

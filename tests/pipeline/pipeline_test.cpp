@@ -3,6 +3,7 @@
 // tone and keeps geometry, M and H bit for bit, `edit` propagates an edit of H. One quick pipeline (2 steps a stage,
 // tiny widths, 32^2 maps) serves the suite.
 #include <gtest/gtest.h>
+#include <tiny_gltf.h>
 
 #include <unistd.h>
 
@@ -11,15 +12,19 @@
 #include <fstream>
 #include <sstream>
 
+#include "datasets/dataset/subject_data.h"
 #include "datasets/prepare/prepare.h"
+#include "datasets/scan_set/import_scan.h"
 #include "experiments/stages/pipeline_run.h"
 #include "experiments/stages/stages.h"
 #include "framework/io/checkpoint/checkpoint.h"
+#include "framework/io/hdf5/h5file.h"
 #include "framework/io/image/image.h"
 #include "framework/ops/ops.h"
 #include "models/pipeline/head_folder.h"
 #include "models/pipeline/pipeline_file.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/lee_perry_smith.h"
 #include "tests/support/op_check.h"
 #include "tests/support/source_root.h"
 #include "tests/support/temp_dir.h"
@@ -251,6 +256,176 @@ TEST_F(PipelineTest, EraseMaskSetsTheDetailToTheSurroundingLevel) {
   // Far from it, the painted ramp.
   EXPECT_NEAR(h[2 * 32 + 2], 2.5 / 32, 0.03);
   EXPECT_NEAR(h[2 * 32 + 29], 29.5 / 32, 0.03);
+}
+
+
+// generate --subject: a prepared dataset's subject as a head folder, here on a template of another topology than the
+// one the pipeline was trained on (a 10 x 10 grid, 100 vertices, against the suite's 24 x 24) with an attribution.
+fs::path other_dataset(const fs::path& suite) {
+  const fs::path file = suite / "other.h5";
+  if (!fs::exists(file)) {
+    test::TinyScanSetOptions so;
+    so.grid = 10;
+    so.subjects = 3;
+    test::write_tiny_scan_set(suite / "other_scans", so);
+    data::PrepareOptions po;
+    po.resolutions = {32};
+    po.progress = false;
+    data::prepare_dataset(suite / "other_scans", file, po);
+  }
+  return file;
+}
+
+test::CliResult subject_head(const fs::path& suite, const fs::path& data, const std::string& id, const fs::path& out,
+                             const std::string& extra = "") {
+  return test::run_headforge("generate --pipeline '" + (suite / "pipe").string() + "' --subject '" + data.string() +
+                                 "' --id " + id + " --out '" + out.string() + "' " + extra,
+                             suite);
+}
+
+std::string glb_copyright(const fs::path& glb) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  EXPECT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, glb.string())) << err;
+  return model.asset.copyright;
+}
+
+TEST_F(PipelineTest, SubjectOfADatasetOnAnyTemplateBecomesAHeadFolder) {
+  const fs::path data = other_dataset(suite_), head = dir_ / "s1001";
+  const test::CliResult r = subject_head(suite_, data, "s1001", head);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"mesh.obj", "head.yaml", "preview.png", "head.glb", "masks/beard.png"})
+    EXPECT_TRUE(fs::is_regular_file(head / f)) << f;
+  EXPECT_FALSE(fs::exists(head / "latent.yaml"));  // no network made its geometry
+  // The mesh: the dataset's template (its own topology and UVs) with the subject's aligned vertices.
+  const data::SubjectData s = data::read_subject_head(suite_, data, "s1001");
+  const io::TriMesh mesh = io::read_mesh(head / "mesh.obj");
+  ASSERT_EQ(mesh.num_vertices(), 100);
+  EXPECT_EQ(mesh.faces, s.mesh.faces);
+  for (size_t v = 0; v < mesh.positions.size(); v += 7)
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(mesh.positions[v][d], s.mesh.positions[v][d], 1e-4);
+  // The maps as prepared (16-bit PNG and float EXR round trips).
+  const pipeline::HeadMaps m = pipeline::read_head_maps(head);
+  EXPECT_LT(max(abs(m.derived.reflectance_C - data::read_subject_map(s, 32, "C"))).item(), 1e-4);
+  EXPECT_LT(max(abs(m.detail_H - data::read_subject_map(s, 32, "H"))).item(), 1e-4);
+  EXPECT_LT(max(abs(m.melanin_M - data::read_subject_map(s, 32, "M"))).item(), 1e-6);
+  EXPECT_LT(max(abs(m.derived.displacement - data::read_subject_map(s, 32, "displacement"))).item(), 1e-6);
+  EXPECT_LT(max(abs(m.derived.normal_N - data::read_subject_map(s, 32, "N"))).item(), 1e-4);
+  const pipeline::HeadRecord rec = pipeline::read_head_record(head);
+  EXPECT_EQ(rec.source, "subject");
+  EXPECT_EQ(rec.subject, "s1001");
+  EXPECT_EQ(rec.dataset, fs::absolute(data).lexically_normal().string());
+  EXPECT_EQ(rec.template_hash, data::template_hash(s.tmpl));
+  EXPECT_EQ(rec.texture_res, 32);
+  EXPECT_EQ(rec.attribution, "tiny test set, CC0");
+  EXPECT_EQ(glb_copyright(head / "head.glb"), "tiny test set, CC0");
+  // retone and edit work on it and carry the attribution; retone keeps mesh, M and H bit for bit.
+  ASSERT_EQ(headforge("retone '" + head.string() + "' --alpha 2 --out '" + (dir_ / "dark").string() + "'").code, 0);
+  for (const char* f : {"mesh.obj", "maps/melanin_M.exr", "maps/detail_H.png", "masks/beard.png"})
+    EXPECT_EQ(bytes_of(head / f), bytes_of(dir_ / "dark" / f)) << f;
+  EXPECT_EQ(pipeline::read_head_record(dir_ / "dark").attribution, "tiny test set, CC0");
+  EXPECT_EQ(pipeline::read_head_record(dir_ / "dark").subject, "s1001");
+  const test::CliResult e = headforge("edit '" + head.string() + "' --erase-mask '" + (head / "masks/beard.png").string() +
+                                      "' --out '" + (dir_ / "erased").string() + "'");
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_EQ(glb_copyright(dir_ / "erased" / "head.glb"), "tiny test set, CC0");
+  ASSERT_EQ(headforge("export '" + (dir_ / "erased").string() + "' --format gltf --out '" + (dir_ / "e.glb").string() + "'").code, 0);
+  EXPECT_EQ(glb_copyright(dir_ / "e.glb"), "tiny test set, CC0");
+}
+
+TEST_F(PipelineTest, BadSubjectsAreNamed) {
+  const fs::path data = other_dataset(suite_);
+  const test::CliResult missing = subject_head(suite_, data, "nobody", dir_ / "a");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("no subject 'nobody'"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("s1000"), std::string::npos) << missing.err;  // the ids it has
+  EXPECT_FALSE(fs::exists(dir_ / "a"));
+  std::ofstream(dir_ / "notes.h5") << "not HDF5";
+  const test::CliResult not_h5 = subject_head(suite_, dir_ / "notes.h5", "s1000", dir_ / "b");
+  EXPECT_EQ(not_h5.code, 1);
+  EXPECT_NE(not_h5.err.find("notes.h5"), std::string::npos) << not_h5.err;
+  {  // a headforge dataset with no maps
+    io::H5File f = io::H5File::create(dir_ / "empty.h5");
+    f.set_attr("/", "format", "headforge-dataset");
+    f.set_attr("/", "version", int64_t{1});
+  }
+  const test::CliResult no_maps = subject_head(suite_, dir_ / "empty.h5", "s1000", dir_ / "c");
+  EXPECT_EQ(no_maps.code, 1);
+  EXPECT_NE(no_maps.err.find("empty.h5"), std::string::npos) << no_maps.err;
+  EXPECT_NE(no_maps.err.find("no maps"), std::string::npos) << no_maps.err;
+  // A texture resolution the dataset does not hold is named with those it has.
+  const test::CliResult res = headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --subject '" +
+                                        (suite_ / "data.h5").string() + "' --id s1000 --texture-res 64 --out '" +
+                                        (dir_ / "d").string() + "'");
+  EXPECT_EQ(res.code, 1);
+  EXPECT_NE(res.err.find("--texture-res 64"), std::string::npos) << res.err;
+  // Usage errors: --subject without --id (or --id alone), --subject with a flag of the generators.
+  EXPECT_EQ(headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --subject '" + data.string() +
+                      "' --out '" + (dir_ / "e").string() + "'").code, 2);
+  EXPECT_EQ(headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --id s1000 --out '" +
+                      (dir_ / "f").string() + "'").code, 2);
+  EXPECT_EQ(subject_head(suite_, data, "s1000", dir_ / "g", "--count 2").code, 2);
+  for (const char* d : {"b", "c", "d", "e", "f", "g"}) EXPECT_FALSE(fs::exists(dir_ / d)) << d;
+}
+
+// The paper's own use case on the real scan (../shared, CC BY 3.0): import, prepare at 32^2, its head folder, the
+// beard erased from H; the rest of the scan's maps keep their texels away from the beard.
+TEST_F(PipelineTest, RealScanBeardIsErasedAndItsAttributionTravels) {
+  HF_REQUIRE_SHARED(shared);
+  const std::string attribution = test::lee_perry_smith_licence(shared);
+  data::import_scan(test::lee_perry_smith_import(shared, dir_ / "lps", attribution));
+  data::PrepareOptions po;
+  po.resolutions = {32};
+  po.progress = false;
+  data::prepare_dataset(dir_ / "lps", dir_ / "lps.h5", po);
+  const fs::path head = dir_ / "head", erased = dir_ / "erased";
+  const test::CliResult r = subject_head(suite_, dir_ / "lps.h5", "LeePerrySmith", head);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(io::read_mesh(head / "mesh.obj").num_vertices(), 8844);  // the scan's own topology
+  EXPECT_EQ(pipeline::read_head_record(head).attribution, attribution);
+  EXPECT_EQ(glb_copyright(head / "head.glb"), attribution);
+  // The beard mask from 3D positions (an imported scan has none): a few percent of the atlas.
+  const std::vector<float> mask =
+      io::read_image(head / "masks/beard.png", {.channels = 1}).to_vector<float>();
+  double inside = 0;
+  for (float v : mask) inside += v > 0.5f;
+  EXPECT_GT(inside, 0.01 * 32 * 32);
+  EXPECT_LT(inside, 0.25 * 32 * 32);
+  const test::CliResult e = headforge("edit '" + head.string() + "' --erase-mask '" + (head / "masks/beard.png").string() +
+                                      "' --out '" + erased.string() + "'");
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_EQ(glb_copyright(erased / "head.glb"), attribution);
+  EXPECT_EQ(pipeline::read_head_record(erased).attribution, attribution);
+  const pipeline::HeadMaps a = pipeline::read_head_maps(head), b = pipeline::read_head_maps(erased);
+  const std::vector<float> h = b.detail_H.to_vector<float>();
+  float lo = 1, hi = 0;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (mask[i] > 0.5f) lo = std::min(lo, h[i]), hi = std::max(hi, h[i]);
+  EXPECT_LT(hi - lo, 1e-3);  // one level inside the mask
+  // C changed; N away from the beard (beyond G_C's reach) keeps the scan's own normals.
+  EXPECT_GT(max(abs(a.derived.reflectance_C - b.derived.reflectance_C)).item(), 1e-4);
+  const std::vector<float> n0 = a.derived.normal_N.to_vector<float>(), n1 = b.derived.normal_N.to_vector<float>();
+  const std::vector<float> c0 = a.derived.reflectance_C.to_vector<float>(), c1 = b.derived.reflectance_C.to_vector<float>();
+  double near = 0, total = 0, far_n = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      bool close = false;
+      for (int dy = -4; dy <= 4; ++dy)
+        for (int dx = -4; dx <= 4; ++dx) {
+          const int yy = y + dy, xx = x + dx;
+          close = close || (yy >= 0 && yy < 32 && xx >= 0 && xx < 32 && mask[yy * 32 + xx] > 0.5f);
+        }
+      for (int c = 0; c < 3; ++c) {
+        const size_t i = static_cast<size_t>(c * 1024 + y * 32 + x);
+        total += std::abs(c1[i] - c0[i]);
+        if (close) near += std::abs(c1[i] - c0[i]);
+        else far_n = std::max<double>(far_n, std::abs(n1[i] - n0[i]));
+      }
+    }
+  std::cout << "[ subject ] share of |dC| within 4 texels of the beard mask: " << near / total
+            << "; largest |dN| farther away: " << far_n << "\n";
+  EXPECT_GT(near / total, 0.5);
 }
 
 }  // namespace
