@@ -4,7 +4,8 @@
 # checks: one mesh with the head's vertex count, a material whose Principled BSDF takes its Base Color from an image
 # (C), its Normal from a Normal Map node fed by an image (N), and its specular from an image (S, through
 # KHR_materials_specular; the importer reads the texture's alpha). Prints what it found; exit 1 when something is
-# missing. Blender is optional (Debian's `blender`, ~90 MB: `apt-get install -y blender`; not in scripts/setup.sh):
+# missing. Debian 12's Blender 3.4 importer calls numpy's removed np.bool alias (numpy 1.24): the check restores it
+# first and says so. Blender is optional (Debian's `blender`, ~90 MB: `apt-get install -y blender`; not in scripts/setup.sh):
 # without it the check is skipped with a message (exit 0).
 # Usage (repository root, after building): experiments/blender_import_check.sh [HEAD.glb]
 # Without an argument it makes a head: `headforge demo` output in $WORK if there, else a quick pipeline's head.
@@ -37,7 +38,11 @@ set +e
 "$BLENDER" --background --factory-startup --python-exit-code 1 --python-expr '
 import sys, bpy, addon_utils
 glb = sys.argv[sys.argv.index("--") + 1]
-addon_utils.enable("io_scene_gltf2", default_set=True)
+import numpy
+if not hasattr(numpy, "bool"):
+    # Debian 12 pairs Blender 3.4 (whose importer calls np.bool) with numpy 1.24, which removed that alias.
+    numpy.bool = bool
+    print("CHECK numpy", numpy.__version__, "has no np.bool: restored for the importer (gltf2_blender_mesh.py uses it)")
 bpy.ops.wm.read_factory_settings(use_empty=True)
 addon_utils.enable("io_scene_gltf2", default_set=True)
 bpy.ops.import_scene.gltf(filepath=glb)
@@ -65,6 +70,15 @@ for o in meshes:
     found = {"base colour": source_image(bsdf.inputs["Base Color"]),
              "normal": source_image(bsdf.inputs["Normal"]),
              "specular": next((source_image(s) for s in spec_inputs if source_image(s)), None)}
+    if found["specular"] is None:
+        # Blender 3.4 keeps KHR_materials_specular in its glTF settings node group (for a round trip), not on the BSDF.
+        group = [l for l in m.node_tree.links if l.to_node.type == "GROUP" and "Specular" in l.to_socket.name
+                 and l.from_node.type == "TEX_IMAGE"]
+        if group:
+            found["specular"] = group[0].from_node.image
+            print("CHECK specular: the texture\x27s %s channel feeds the node group \x27%s\x27 (socket %s), not the "
+                  "Principled BSDF (its Specular stays %.2f): kept for export, not shaded" % (group[0].from_socket.name,
+                  group[0].to_node.node_tree.name, group[0].to_socket.name, bsdf.inputs["Specular"].default_value))
     normal_map = any(l.from_node.type == "NORMAL_MAP" for l in bsdf.inputs["Normal"].links)
     for k, img in found.items():
         print("CHECK %s texture:" % k, (img.name, tuple(img.size)) if img else None)

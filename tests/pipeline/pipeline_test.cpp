@@ -299,7 +299,7 @@ TEST_F(PipelineTest, SubjectOfADatasetOnAnyTemplateBecomesAHeadFolder) {
     EXPECT_TRUE(fs::is_regular_file(head / f)) << f;
   EXPECT_FALSE(fs::exists(head / "latent.yaml"));  // no network made its geometry
   // The mesh: the dataset's template (its own topology and UVs) with the subject's aligned vertices.
-  const data::SubjectData s = data::read_subject_head(suite_, data, "s1001");
+  const data::SubjectData s = data::read_subject(data, "s1001");
   const io::TriMesh mesh = io::read_mesh(head / "mesh.obj");
   ASSERT_EQ(mesh.num_vertices(), 100);
   EXPECT_EQ(mesh.faces, s.mesh.faces);
