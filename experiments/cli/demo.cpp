@@ -251,6 +251,7 @@ void run_demo(const DemoOptions& o) {
     io_.scale = "3.5";  // scene units to cm: the bust spans 8.55 units, 30 cm
     io_.attribution = attribution = read_licence(lps / "LeePerrySmith_License.txt");
     io_.out = real / "scan";
+    fs::create_directories(real, ec);
     data::import_scan(io_);
     data::PrepareOptions rp;
     rp.resolutions = {o.res};
@@ -269,7 +270,7 @@ void run_demo(const DemoOptions& o) {
         t_real);
   }
 
-  // 6. index.html: every picture with its glTF beside it.
+  // 7. index.html: every picture with its glTF beside it.
   std::ostringstream html;
   html << "<!doctype html><meta charset=utf-8><title>headforge demo (SYNTHETIC data)</title>\n"
        << "<h1>headforge demo</h1><p>Everything here comes from a SYNTHETIC scan set (" << set.subjects.size()

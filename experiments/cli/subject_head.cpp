@@ -38,16 +38,22 @@ Tensor beard_mask(const data::SubjectData& s, int64_t R) {
 
 void write_subject_head(const SubjectHeadOptions& o) {
   const std::unique_ptr<pipeline::HeadPipeline> pipe = pipeline::HeadPipeline::open(o.pipeline);
-  const int64_t texture_res = o.texture_res > 0 ? o.texture_res : pipe->output_resolutions().back();
-  pipe->check_texture_res(texture_res);
+  if (o.texture_res > 0) pipe->check_texture_res(o.texture_res);
   const data::SubjectData s = data::read_subject(o.subject, o.id);
   // The maps come as prepared, at the texture resolution: the pipeline's super-resolution does not take a subject's
-  // maps up to it (yet), so the dataset must hold that resolution.
-  std::vector<std::string> have;
+  // maps up to it (yet), so it is one the pipeline writes and the dataset holds (by default the highest such).
+  const std::vector<int64_t> writes = pipe->output_resolutions();
+  int64_t texture_res = o.texture_res;
+  if (texture_res <= 0)
+    for (int64_t r : writes)
+      if (has(s.resolutions, r)) texture_res = r;
+  std::vector<std::string> have, can;
   for (int64_t r : s.resolutions) have.push_back(std::to_string(r));
-  HF_CHECK(has(s.resolutions, texture_res), "--subject '", o.subject, "': the dataset has maps at ", join(have, ", "),
-           "; the head's texture resolution ", texture_res, " (the pipeline's", o.texture_res > 0 ? " --texture-res" : "",
-           ") needs maps at ", texture_res, " (prepare the dataset with --res ", texture_res, ")");
+  for (int64_t r : writes) can.push_back(std::to_string(r));
+  HF_CHECK(texture_res > 0 && has(s.resolutions, texture_res), "--subject '", o.subject, "': the dataset has maps at ",
+           join(have, ", "), ", the pipeline writes ", join(can, ", "),
+           o.texture_res > 0 ? "; --texture-res " + std::to_string(o.texture_res) + " needs" : "; a head needs",
+           " maps at a resolution of both (prepare the dataset with --res ", o.texture_res > 0 ? o.texture_res : writes.back(), ")");
   // M, H and A at G's resolution, as a generated head has them, when the dataset has it (G_C upsamples them).
   const int64_t res_G = pipe->file().res_G;
   const int64_t R = res_G > 0 && res_G < texture_res && has(s.resolutions, res_G) ? res_G : texture_res;

@@ -10,7 +10,7 @@ namespace hf::cli {
 
 struct SubjectHeadOptions {
   std::string pipeline, subject, id, out;
-  int64_t texture_res = 0;  // 0: the pipeline's highest output resolution
+  int64_t texture_res = 0;  // 0: the highest the pipeline writes and the dataset holds
 };
 
 // Writes DIR: mesh.obj (the dataset's template, any topology, with the subject's aligned vertices), maps/ (M, H, A

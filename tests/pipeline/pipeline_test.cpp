@@ -360,13 +360,21 @@ TEST_F(PipelineTest, BadSubjectsAreNamed) {
                                         (dir_ / "d").string() + "'");
   EXPECT_EQ(res.code, 1);
   EXPECT_NE(res.err.find("--texture-res 64"), std::string::npos) << res.err;
+  // A dataset with maps at none of the pipeline's resolutions is named with both.
+  data::PrepareOptions po;
+  po.resolutions = {64};
+  po.progress = false;
+  data::prepare_dataset(suite_ / "other_scans", dir_ / "at64.h5", po);
+  const test::CliResult at64 = subject_head(suite_, dir_ / "at64.h5", "s1000", dir_ / "h");
+  EXPECT_EQ(at64.code, 1);
+  EXPECT_NE(at64.err.find("the dataset has maps at 64, the pipeline writes 32"), std::string::npos) << at64.err;
   // Usage errors: --subject without --id (or --id alone), --subject with a flag of the generators.
   EXPECT_EQ(headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --subject '" + data.string() +
                       "' --out '" + (dir_ / "e").string() + "'").code, 2);
   EXPECT_EQ(headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --id s1000 --out '" +
                       (dir_ / "f").string() + "'").code, 2);
   EXPECT_EQ(subject_head(suite_, data, "s1000", dir_ / "g", "--count 2").code, 2);
-  for (const char* d : {"b", "c", "d", "e", "f", "g"}) EXPECT_FALSE(fs::exists(dir_ / d)) << d;
+  for (const char* d : {"b", "c", "d", "e", "f", "g", "h"}) EXPECT_FALSE(fs::exists(dir_ / d)) << d;
 }
 
 // The paper's own use case on the real scan (../shared, CC BY 3.0): import, prepare at 32^2, its head folder, the
