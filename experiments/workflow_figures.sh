@@ -26,7 +26,7 @@ mkdir -p "$T"
 tile() {  # tile IN OUT CAPTION
   local ch=()
   [ "$(oiiotool --info -v "$1" | grep -c 'channel list: Y')" = 1 ] && ch=(--ch 0,0,0)
-  oiiotool --create 256x276 3 --fill:color=1,1,1 256x276+0+0 "$1" "${ch[@]}" --resize 256x256 --paste +0+0 \
+  oiiotool "$1" "${ch[@]}" --resize 256x256 --create 256x276 3 --fill:color=1,1,1 256x276+0+0 --paste +0+0 \
     --text:x=4:y=271:size=13:color=0,0,0:font="$FONT" "$3" -d uint8 -o "$2"
 }
 i=0
@@ -59,7 +59,7 @@ if [ -d "$R/head_no_beard" ]; then
   oiiotool "$T/real_before.png" "$T/real_after.png" "$T/real_before_q.png" "$T/real_after_q.png" \
     "$T/real_h_before.png" "$T/real_h_after.png" --mosaic:pad=3 6x1 -o "$T/real.png"
   # The attribution (CC BY 3.0) and what was changed, under the pictures.
-  oiiotool --create 1551x326 3 --fill:color=1,1,1 1551x326+0+0 "$T/real.png" --paste +0+0 \
+  oiiotool "$T/real.png" --create 1551x326 3 --fill:color=1,1,1 1551x326+0+0 --paste +0+0 \
     --text:x=6:y=296:size=13:color=0,0,0:font="$FONT" "Infinite, 3D Head Scan by Lee Perry-Smith is licensed under a Creative Commons Attribution 3.0 Unported License. Based on a work at www.triplegangers.com." \
     --text:x=6:y=316:size=13:color=0,0,0:font="$FONT" "Changed by headforge: imported, resampled to the demo's resolution, rendered, and its beard erased from H (edit --erase-mask) with C, S, displacement and N re-derived." \
     -o "$FIGURES/workflow_real_scan.png"
