@@ -14,6 +14,7 @@
 // --uv-baseline CKPT (in place of --geometry / --pipeline; exactly one of the three) writes heads of the UV-space
 // StyleGAN2 baseline (uv_baseline_heads.h): mesh.obj and maps/reflectance_C.png from one pass of its G_ema; there
 // --truncation is G's psi.
+// --pipeline PIPE --subject DATA.h5 --id ID writes the head folder of a prepared dataset's subject (subject_head.h).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/cli/subject_head.h"
 #include "experiments/cli/uv_baseline_heads.h"
 #include "experiments/cli/verbs.h"
 #include "framework/core/error.h"
@@ -307,7 +309,21 @@ void register_generate(CLI::App& app) {
   for (const char* name : {"--texture", "--texture-truncation", "--from", "--resample-part", "--class", "--alpha",
                            "--texture-res"})
     uv->excludes(sub->get_option(name));
-  sub->callback([o, count] {
+  auto subject = std::make_shared<SubjectHeadOptions>();
+  auto* from_subject = sub->add_option("--subject", subject->subject,
+                  "With --pipeline: a prepared dataset (headforge prepare) whose subject --id becomes the head, in place "
+                  "of the generators (its mesh and maps as prepared; any template)");
+  auto* id = sub->add_option("--id", subject->id, "With --subject: the subject's id in the dataset");
+  from_subject->needs(pipe)->needs(id);
+  id->needs(from_subject);
+  for (const char* flag : {"--class", "--count", "--from", "--resample-part", "--alpha", "--seed", "--truncation",
+                           "--texture-truncation", "--preview"})
+    from_subject->excludes(sub->get_option(flag));
+  sub->callback([o, count, subject] {
+    if (!subject->subject.empty()) {
+      subject->pipeline = o->pipeline, subject->out = o->out, subject->texture_res = o->texture_res;
+      return write_subject_head(*subject);
+    }
     if (o->geometry.empty() && o->pipeline.empty() && o->uv_baseline.empty())
       throw CLI::RequiredError("exactly one of --geometry, --pipeline or --uv-baseline");
     o->count_given = count->count() > 0;

@@ -208,7 +208,9 @@ DerivedMaps HeadPipeline::derive_edit(const DerivedMaps& before, const Tensor& c
   out.reflectance_C = clamp(before.reflectance_C + (upscale("C", c1, R) - C0), 0.0, 1.0);
   out.specular_S = clamp(before.specular_S + change("S", specular_map(c0), specular_map(c1)), 0.0, 1.0);
   out.displacement = before.displacement + change("displacement", displacement_map(c0), displacement_map(c1));
-  out.normal_N = normal_map(out.displacement);
+  // N changes by the difference of the normals too, renormalised: a scan's own N keeps what the edit did not touch.
+  const Tensor n = before.normal_N + (normal_map(out.displacement) - normal_map(before.displacement));
+  out.normal_N = n / sqrt(clamp(sum(n * n, {0}, true), 1e-12, 1e30));
   return out;
 }
 
