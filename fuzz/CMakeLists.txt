@@ -39,5 +39,5 @@ hf_fuzz_target(fuzz_manifest manifest_fuzz.cpp ${PROJECT_SOURCE_DIR}/datasets/sc
 target_link_libraries(fuzz_manifest PRIVATE hf_fuzz_tensor OpenMeshCore OpenImageIO OpenImageIO_Util yaml-cpp crypto)
 
 hf_fuzz_target(fuzz_checkpoint checkpoint_fuzz.cpp ${_fw}/io/checkpoint/checkpoint.cpp ${_fw}/io/hdf5/h5file.cpp
-               ${_fw}/nn/module.cpp ${_fw}/optim/optimizer.cpp)
+               ${_fw}/io/hdf5/h5_seal.cpp ${_fw}/core/sha256.cpp ${_fw}/nn/module.cpp ${_fw}/optim/optimizer.cpp)
 target_link_libraries(fuzz_checkpoint PRIVATE hf_fuzz_tensor ${HDF5_C_LIBRARIES} crypto)

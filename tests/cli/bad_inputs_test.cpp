@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/io/hdf5/h5_seal.h"
 #include "framework/io/image/image.h"
 #include "framework/io/mesh/mesh.h"
 #include "tests/support/cli_run.h"
@@ -105,15 +106,22 @@ class Inputs {
     ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
     out->close();
   }
-  // Removes `object` (a group or dataset) from an HDF5 file.
+  // Removes `object` (a group or dataset) from an HDF5 file (and seals it again, so the reader's own check speaks).
   static void h5_delete(const fs::path& file, const std::string& object) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0) << file;
     EXPECT_GE(H5Ldelete(f, object.c_str(), H5P_DEFAULT), 0) << object;
     H5Fclose(f);
+    io::seal_hdf5_file(file);
   }
-  // Rewrites a string or int64 attribute of the root of an HDF5 file.
+  // Flips the bits of the byte at `at` (a fraction of the file's length).
+  void flip_byte(const fs::path& file, double at) {
+    std::string s = read(file);
+    s[static_cast<size_t>(static_cast<double>(s.size()) * at)] ^= static_cast<char>(0xff);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << s;
+  }
+  // Rewrites a string or int64 attribute of the root of an HDF5 file (sealed again afterwards).
   static void h5_set_root_attr(const fs::path& file, const std::string& name, const std::string& value) {
     const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0) << file;
@@ -124,6 +132,7 @@ class Inputs {
     const hid_t a = H5Acreate2(f, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
     EXPECT_GE(H5Awrite(a, type, value.data()), 0);
     H5Aclose(a), H5Sclose(space), H5Tclose(type), H5Fclose(f);
+    io::seal_hdf5_file(file);
   }
   static void h5_set_root_attr(const fs::path& file, const std::string& name, int64_t value) {
     const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -133,6 +142,7 @@ class Inputs {
     const hid_t a = H5Acreate2(f, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT);
     EXPECT_GE(H5Awrite(a, H5T_NATIVE_INT64, &value), 0);
     H5Aclose(a), H5Sclose(space), H5Fclose(f);
+    io::seal_hdf5_file(file);
   }
 
   static std::string regression() { return (kRoot / "configs/small/regression.yaml").string(); }
@@ -416,6 +426,17 @@ std::vector<Case> corpus() {
   c.push_back({"CheckpointTruncated",
                [](Inputs& in) { const fs::path k = in.checkpoint(); in.truncate(k, 0.5); return resume_args(k); }, 1,
                {"ckpt-4.h5", "truncated"}});
+  c.push_back({"CheckpointByteFlipped",
+               [](Inputs& in) { const fs::path k = in.checkpoint(); in.flip_byte(k, 0.6); return resume_args(k); }, 1,
+               {"checkpoint ", "ckpt-4.h5 is corrupt: its checksum does not match (truncated or altered)"}});
+  // fuzz_checkpoint's input that makes libhdf5 1.10.8 free an invalid pointer (an unsealed file, as older ones are).
+  c.push_back({"CheckpointCrashingHdf5",
+               [](Inputs& in) {
+                 fs::create_directories(in.dir() / "in");
+                 fs::copy_file(kRoot / "fuzz/corpus/checkpoint/hdf5_free_in_link_table.h5", in.dir() / "in/crash.h5");
+                 return std::string("info in/crash.h5");
+               },
+               1, {"checkpoint in/crash.h5 is corrupt (the HDF5 library could not read it: "}});
   c.push_back({"CheckpointGarbage",
                [](Inputs& in) { in.write("in/junk.h5", "not an hdf5 file at all"); return "info in/junk.h5"; }, 1,
                {"in/junk.h5"}});
@@ -451,6 +472,13 @@ std::vector<Case> corpus() {
                  return "train " + (kRoot / "configs/small/geometry.yaml").string() + " data=in/d.h5 --out out --quiet";
                },
                1, {"in/d.h5"}});
+  c.push_back({"DatasetByteFlipped",
+               [](Inputs& in) {
+                 in.flip_byte(in.dataset(), 0.5);
+                 return "train " + (kRoot / "configs/small/geometry.yaml").string() + " data=in/d.h5 --out out --quiet";
+               },
+               1,
+               {"in/d.h5 is corrupt: its checksum does not match (truncated or altered)"}});
   c.push_back({"DatasetIsACheckpoint",
                [](Inputs& in) {
                  return "train " + (kRoot / "configs/small/geometry.yaml").string() + " data=" + in.checkpoint().string() +

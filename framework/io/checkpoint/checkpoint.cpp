@@ -12,6 +12,7 @@
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
 #include "framework/io/hdf5/h5_handle.h"
+#include "framework/io/hdf5/h5_seal.h"
 
 namespace hf::io {
 
@@ -330,10 +331,13 @@ void save_checkpoint(const fs::path& file, const Checkpoint& ck) {
   silence_hdf5();
   detail::replace_file_atomically(file, "checkpoint ", [&](const fs::path& tmp) {
     // Messages name the checkpoint being written, not its hidden temp name.
-    File f{file, H5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose)};
+    H5 fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    reserve_seal(fcpl.get());
+    File f{file, H5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose)};
     if (!f.file.ok()) HF_FAIL("checkpoint ", file.string(), ": cannot create ", tmp.string());
     write_file(f, ck);
     if (!f.file.close()) f.fail("cannot flush the file");
+    seal_hdf5_file(tmp, "checkpoint ", file);
   });
 }
 
@@ -341,22 +345,23 @@ bool is_checkpoint_file(const fs::path& file) {
   silence_hdf5();
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return false;
-  if (H5Fis_hdf5(file.c_str()) <= 0) return false;
-  H5 h(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!h.ok()) return false;
-  File f{file, std::move(h)};
+  auto format_attr = [&] {
+    File f{file, H5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose)};
+    if (!f.file.ok()) f.fail("HDF5 cannot open it");
+    return f.read_attr_string(f.file.get(), "format", "format");
+  };
   try {
-    return f.read_attr_string(f.file.get(), "format", "format") == kCheckpointFormat;
+    vet_hdf5_file(file, "checkpoint ", [&] { (void)format_attr(); });
+    return H5Fis_hdf5(file.c_str()) > 0 && format_attr() == kCheckpointFormat;
   } catch (const Error&) {
     return false;
   }
 }
 
-Checkpoint load_checkpoint(const fs::path& file) {
-  silence_hdf5();
-  std::error_code ec;
-  HF_CHECK(fs::exists(file, ec), "checkpoint ", file.string(), ": no such file");
-  HF_CHECK(fs::is_regular_file(file, ec), "checkpoint ", file.string(), ": not a regular file");
+namespace {
+
+// load_checkpoint once the file is known to be safe for libhdf5.
+Checkpoint read_checkpoint(const fs::path& file) {
   const htri_t is_h5 = H5Fis_hdf5(file.c_str());
   HF_CHECK(is_h5 > 0, "checkpoint ", file.string(), ": not an HDF5 file (garbage, or not a checkpoint)");
   File f{file, H5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose)};
@@ -398,6 +403,18 @@ Checkpoint load_checkpoint(const fs::path& file) {
   }
   ck.data_cursor = f.read_saved(root, "data", "data");
   return ck;
+}
+
+}  // namespace
+
+Checkpoint load_checkpoint(const fs::path& file) {
+  silence_hdf5();
+  std::error_code ec;
+  HF_CHECK(fs::exists(file, ec), "checkpoint ", file.string(), ": no such file");
+  HF_CHECK(fs::is_regular_file(file, ec), "checkpoint ", file.string(), ": not a regular file");
+  // A checkpoint without a seal (older ones) is loaded once in a child process: a crash there is an error here.
+  vet_hdf5_file(file, "checkpoint ", [&] { (void)read_checkpoint(file); });
+  return read_checkpoint(file);
 }
 
 void restore_module(const fs::path& file, const std::string& what, const ModuleState& stored, Module& m,

@@ -11,6 +11,7 @@
 #include "framework/core/error.h"
 #include "framework/core/unwritable.h"
 #include "framework/io/hdf5/h5_handle.h"
+#include "framework/io/hdf5/h5_seal.h"
 
 namespace hf::io {
 
@@ -49,6 +50,21 @@ void fsync_path(const fs::path& p, bool directory) {
 struct H5File::Impl {
   fs::path path;
   Id file;
+  bool created = false;  // a file this process writes: sealed once closed
+
+  // Closes the file (and seals one being written); whether HDF5 managed to flush it.
+  bool close() {
+    if (!file.close()) return false;
+    if (created) seal_hdf5_file(path);
+    created = false;
+    return true;
+  }
+  ~Impl() {
+    try {
+      if (file.ok()) close();
+    } catch (...) {  // destruction reports nothing; close() does
+    }
+  }
 
   [[noreturn]] void fail(const std::string& what) const { HF_FAIL(path.string(), ": ", what); }
 
@@ -159,8 +175,10 @@ H5File H5File::create(const fs::path& path) {
   impl->path = path;
   Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  reserve_seal(fcpl.get());
   impl->file = Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose);
   if (!impl->file.ok()) HF_FAIL(path.string(), ": cannot create an HDF5 file there");
+  impl->created = true;
   return H5File(std::move(impl));
 }
 
@@ -169,6 +187,8 @@ H5File H5File::open(const fs::path& path) {
   std::error_code ec;
   HF_CHECK(fs::exists(path, ec), path.string(), ": no such file");
   HF_CHECK(fs::is_regular_file(path, ec), path.string(), ": not a regular file");
+  // Reads are lazy (rows on demand), so an unsealed file is read whole in the child.
+  vet_hdf5_file(path, "", [&] { read_every_hdf5_object(path, ""); });
   HF_CHECK(H5Fis_hdf5(path.c_str()) > 0, path.string(), ": not an HDF5 file");
   auto impl = std::make_unique<Impl>();
   impl->path = path;
@@ -180,7 +200,7 @@ H5File H5File::open(const fs::path& path) {
 const fs::path& H5File::path() const { return impl_->path; }
 
 void H5File::close() {
-  if (impl_ && impl_->file.ok() && !impl_->file.close()) impl_->fail("cannot flush and close the file (disk full?)");
+  if (impl_ && impl_->file.ok() && !impl_->close()) impl_->fail("cannot flush and close the file (disk full?)");
 }
 
 bool H5File::exists(const std::string& object) const { return object == "/" || impl_->exists(object); }

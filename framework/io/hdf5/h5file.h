@@ -24,9 +24,11 @@ class H5File {
  public:
   enum class Stored { same, int32 };
 
-  // Creates (truncating) `path` for writing. Prefer write_hdf5_atomically for files users keep.
+  // Creates (truncating) `path` for writing, sealed with its checksum when closed (h5_seal.h). Prefer
+  // write_hdf5_atomically for files users keep.
   static H5File create(const std::filesystem::path& path);
-  // Opens an existing file read-only: a missing file, a non-HDF5 file or a truncated one is an error naming it.
+  // Opens an existing file read-only: a missing file, a non-HDF5 file or a truncated one is an error naming it. A
+  // sealed file must match its checksum; an unsealed one is read whole in a child process first (vet_hdf5_file).
   static H5File open(const std::filesystem::path& path);
 
   H5File(H5File&&) noexcept;
