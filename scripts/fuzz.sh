@@ -1,20 +1,24 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, -DHEADFORGE_FUZZ=ON, folder build-fuzz/) and runs each for N executions from
 # its committed seed corpus (fuzz/corpus/<target>/; new inputs go to a scratch copy, the seeds stay as committed).
-#   bash scripts/fuzz.sh [--runs N] [--only TARGET] [--no-build]
-# Default N = 1000000. Prints, per target, libFuzzer's "Done N runs in S second(s)" line; exits 1 when a target
-# finds a crash, a sanitizer report or a leak (its reproducer is left in build-fuzz/findings/).
+#   bash scripts/fuzz.sh [--runs N] [--max-time S] [--only TARGET] [--no-build]
+# Default N = 1000000; --max-time S stops each target after S seconds if N is not reached (libFuzzer's
+# -max_total_time; 0, the default, sets no limit). Prints, per target, libFuzzer's "Done N runs in S second(s)"
+# line; exits 1 when a target finds a crash, a sanitizer report or a leak (its reproducer is left in
+# build-fuzz/findings/).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 runs=1000000
 only=""
+max_time=0
 build=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
+    --max-time) max_time="$2"; shift 2 ;;
     --no-build) build=0; shift ;;
-    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -39,7 +43,7 @@ for target in config manifest mesh checkpoint; do
   echo "fuzz_$target: $runs runs from fuzz/corpus/$target ($(uptime | sed 's/.*load/load/'))"
   # -timeout: one input may take 10 s (a slow input is a finding too); -rss_limit_mb: 2 GiB.
   t0=$SECONDS
-  if "$out/fuzz/fuzz_$target" -runs="$runs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  if "$out/fuzz/fuzz_$target" -runs="$runs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_total_time="$max_time" \
        -artifact_prefix="$out/findings/$target-" "$scratch" "$root/fuzz/corpus/$target" >"$log" 2>&1; then
     grep -E '^Done [0-9]+ runs' "$log" || tail -3 "$log"
   else

@@ -86,13 +86,11 @@ fi
 
 [ "$do_build" = 1 ] || exit 0
 jobs="$(nproc 2>/dev/null || echo 2)"
-subset_flags=()
-# The CI subset compiles at -O1 with line tables only: a third less compile time, stack traces still name the line.
-[ "$test_subset" = ON ] && subset_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -march=native -DNDEBUG")
+# (The subset's -O1 -g1 is set in CMakeLists.txt.)
 cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DHEADFORGE_SANITIZE="$sanitize" \
-  -DHEADFORGE_TEST_SUBSET="$test_subset" "${subset_flags[@]}" >/dev/null
+  -DHEADFORGE_TEST_SUBSET="$test_subset" >/dev/null
 if [ "$test_subset" = ON ]; then
-  cmake --build "$build_dir" -j "$jobs" --target headforge-tests  # and the headforge binary it runs; no benchmarks
+  cmake --build "$build_dir" -j "$jobs" --target headforge-tests  # the library tests only: no CLI, no benchmarks
 else
   cmake --build "$build_dir" -j "$jobs"
 fi
