@@ -240,6 +240,11 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
   expect_error([&] { read_mesh(write_text("uvnone.obj", "v 0 0\nvt 0 0\nvt 1 0\nf 1/1 2/2 -1/1\n")); },
                {"uvnone.obj", "line 4: face corner '1/1' does not name one of the 0 vertices",
                 "OpenMesh could not parse 1 vertex lines before it"});
+  // A negative index counts back from the vertex lines, dropped ones included (OpenMesh wrote the UV of vertex 5 of 4).
+  expect_error([&] { read_mesh(write_text("neg.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nv 1 0\nf 1/1 -1/1 4/1\n")); },
+               {"neg.obj", "line 7: face corner '-1/1' does not name one of the 4 vertices",
+                "OpenMesh could not parse 1 vertex lines before it"});
+  EXPECT_NO_THROW(read_mesh(write_text("negok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf -3/1 -2/1 -1/1\n")));
   // A form feed after the keyword is white space to OpenMesh too.
   expect_error([&] { read_mesh(write_text("ff.obj", "v 0 0 0\nv 1 0 0\nvt 0 0\n  f\f1/1 2/1 3/1\n")); },
                {"ff.obj", "line 4: face corner '3/1' does not name one of the 2 vertices"});

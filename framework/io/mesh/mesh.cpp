@@ -141,8 +141,9 @@ struct ElementCounts {
 
 // OpenMesh's OBJ reader sets a face corner's UV on the vertex it names before checking that the vertex exists: an
 // index beyond the vertices read so far wrote out of bounds (found by fuzz_mesh). Each corner's vertex index
-// (v, v/vt, v/vt/vn, v//vn; negative counts back) must name one of the `vertices` parsed before the line (of
-// `vertex_lines` vertex lines).
+// (v, v/vt, v/vt/vn, v//vn) must name one of the `vertices` parsed before the line (of `vertex_lines` vertex lines).
+// A negative index counts back from the vertex lines, as OpenMesh counts it, not from the vertices it parsed: -1
+// after a line it dropped named a vertex beyond the last one (fuzz_mesh, second round).
 void check_obj_face(const fs::path& path, const std::string& corners, int64_t number, int64_t vertices,
                     int64_t vertex_lines) {
   std::istringstream ls(corners);
@@ -152,7 +153,7 @@ void check_obj_face(const fs::path& path, const std::string& corners, int64_t nu
     int64_t v = 0;
     const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), v);
     const bool number_ok = ec == std::errc() && end == index.data() + index.size() && !index.empty();
-    if (number_ok && v < 0) v += vertices + 1;
+    if (number_ok && v < 0) v += vertex_lines + 1;
     if (number_ok && v >= 1 && v <= vertices) continue;
     const std::string unparsed =
         vertex_lines > vertices
