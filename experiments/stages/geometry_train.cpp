@@ -1,5 +1,6 @@
 // Stage `geometry`: training the part-based VAE F (spec §2.2; Aliari et al. 2023, src/utils/train_eval.py).
 #include "experiments/stages/geometry_train.h"
+#include "experiments/stages/stage_options.h"
 
 #include <cmath>
 
@@ -18,8 +19,6 @@
 namespace hf::stages {
 
 namespace {
-
-uint64_t seed_of(const Config& cfg) { return static_cast<uint64_t>(cfg.get_int("run.seed")); }
 
 std::vector<int64_t> train_subjects(const data::GeometryData& d) {
   std::vector<int64_t> t = d.indices(0);

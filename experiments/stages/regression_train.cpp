@@ -1,4 +1,5 @@
 #include "experiments/stages/regression_train.h"
+#include "experiments/stages/stage_options.h"
 
 #include <cmath>
 
@@ -35,8 +36,6 @@ Activation activation_of(const std::string& name) {
   if (name == "relu") return &hf::relu;
   HF_FAIL("regression: model.activation '", name, "' is not tanh or relu");
 }
-
-uint64_t seed_of(const Config& cfg) { return static_cast<uint64_t>(cfg.get_int("run.seed")); }
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 // A validated stage config and the command line's run options -> the Trainer's options (train and pipeline share it).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -19,5 +20,8 @@ struct RunFlags {
 };
 
 train::TrainerOptions stage_trainer_options(const Config& cfg, const RunFlags& flags);
+
+// run.seed: every stage's weights, data order and noise streams derive from it.
+inline uint64_t seed_of(const Config& cfg) { return static_cast<uint64_t>(cfg.get_int("run.seed")); }
 
 }  // namespace hf::stages

@@ -1,5 +1,6 @@
 // The StyleGAN2 stages' shared training step (spec §3.5, §8; stylegan2-ada-pytorch training/loss.py StyleGAN2Loss).
 #include "experiments/stages/stylegan2_train.h"
+#include "experiments/stages/stage_options.h"
 
 #include <cmath>
 
@@ -15,8 +16,6 @@
 namespace hf::stages {
 
 namespace {
-
-uint64_t seed_of(const Config& cfg) { return static_cast<uint64_t>(cfg.get_int("run.seed")); }
 
 Tensor index_rows(const Tensor& t, const std::vector<int64_t>& idx) {
   return index_select(t, 0, Tensor::from_vector<int64_t>(idx, {static_cast<int64_t>(idx.size())}));

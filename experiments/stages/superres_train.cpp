@@ -1,5 +1,6 @@
 // The super-resolution trainer and its stage registration (paper §3.5; spec §7.2; issue 13).
 #include "experiments/stages/superres_train.h"
+#include "experiments/stages/stage_options.h"
 
 #include "experiments/stages/epochs.h"
 #include "experiments/stages/superres_schema.h"
@@ -16,8 +17,6 @@
 namespace hf::stages {
 
 namespace {
-
-uint64_t seed_of(const Config& cfg) { return static_cast<uint64_t>(cfg.get_int("run.seed")); }
 
 // The stage's `scale` sets model.scale unless the config gives model.scale itself (then they must agree).
 superres::GeneratorSpec generator_spec(const Config& cfg, int64_t scale) {

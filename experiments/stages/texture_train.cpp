@@ -1,5 +1,6 @@
 // Stage `texture`: G, D_M, D_H and D_MH (paper §3.2; spec §3.5); the step is stylegan2_train.cpp's.
 #include "experiments/stages/texture_train.h"
+#include "experiments/stages/stage_options.h"
 
 #include "datasets/dataset/head_dataset.h"
 #include "experiments/stages/epochs.h"

@@ -1,5 +1,6 @@
 // The translator trainer and the registration of the four translator stages (paper §3.3-3.4; spec §4-6; issue 12).
 #include "experiments/stages/translator_train.h"
+#include "experiments/stages/stage_options.h"
 
 #include "experiments/stages/epochs.h"
 
@@ -16,8 +17,6 @@
 namespace hf::stages {
 
 namespace {
-
-uint64_t seed_of(const Config& cfg) { return static_cast<uint64_t>(cfg.get_int("run.seed")); }
 
 int64_t steps_per_epoch_of(const TranslatorData& d, int64_t batch) { return steps_per_epoch(d.num_examples, batch); }
 
