@@ -12,6 +12,7 @@ model:
   decoder_channels: [32, 16]
   full_factors: [2, 2]
   part_factors: [2, 2]
+  mirror_hierarchy: auto  # a symmetric template is decimated symmetrically (issue 18: the midline ridge)
 optim:
   type: adam
   lr: 0.0008

@@ -65,11 +65,9 @@ std::vector<std::string> builtin_identity_mode_names(const BuiltinHeadOptions& o
 }
 
 std::vector<int32_t> builtin_head_mirror(const BuiltinHeadOptions& options) {
-  const int C = options.columns, R = options.rows;
-  std::vector<int32_t> m(static_cast<size_t>(R * C + 1));
-  for (int j = 0; j < R; ++j)
-    for (int i = 0; i < C; ++i) m[static_cast<size_t>(j * C + i)] = j * C + (C - i) % C;
-  m[static_cast<size_t>(R * C)] = R * C;
+  const Grid g = make_grid(options, HeadShape{});
+  std::vector<int32_t> m(static_cast<size_t>(g.num_vertices()));
+  for (int v = 0; v < g.num_vertices(); ++v) m[static_cast<size_t>(v)] = g.mirror(v);
   return m;
 }
 
@@ -83,6 +81,8 @@ HeadTemplate builtin_head_template(const BuiltinHeadOptions& o) {
   const Grid g = make_grid(o, shape);
   const std::vector<V3> pos = grid_positions(g, shape);
   const int C = g.C, R = g.R, half = C / 2;
+  HF_CHECK(g.num_vertices() == static_cast<int>(pos.size()), "builtin head: internal: grid of ", g.num_vertices(),
+           " vertices, ", pos.size(), " positions");
 
   HeadTemplate t;
   t.name = "builtin";
@@ -118,16 +118,15 @@ HeadTemplate builtin_head_template(const BuiltinHeadOptions& o) {
     for (int k = 0; k < 3; ++k) {
       const auto [q, j] = qj[static_cast<size_t>(k)];
       f[static_cast<size_t>(k)] = j == R ? g.crown() : g.vertex(q, j);
-      fu[static_cast<size_t>(k)] = uv_of(chart, chart == kCap ? (j == R ? 0 : ((q % C) + C) % C) : q, j);
+      fu[static_cast<size_t>(k)] = uv_of(chart, chart == kCap ? (j == R ? 0 : ((q % g.count(j)) + g.count(j)) % g.count(j)) : q, j);
     }
     mesh.faces.push_back(f);
     mesh.face_uvs.push_back(fu);
   };
-  for (int j = 0; j + 1 < R; ++j)
+  for (int j = 0; j < g.cap_row; ++j)
     for (int i = 0; i < C; ++i) {
       int chart, q = i;
       if (j < g.jaw_row) chart = kNeck;
-      else if (j >= g.cap_row) chart = kCap;
       else if (i >= fq0 && i < fq1) chart = kFace;
       else {
         chart = kBack;
@@ -146,7 +145,28 @@ HeadTemplate builtin_head_template(const BuiltinHeadOptions& o) {
         add_tri(chart, {b, c, d});
       }
     }
-  for (int i = 0; i < C; ++i) add_tri(kCap, {std::pair{i, R - 1}, std::pair{i + 1, R - 1}, std::pair{0, R}});
+  // The crown cap: from ring cap_row up, each band between a ring and the smaller one above is zipped along the
+  // azimuth on the subject's right (theta -pi .. 0, both rings having a vertex at either end) and mirrored onto the
+  // left, so the cap is as symmetric as the grid; the last band is the crown's fan.
+  for (int j = g.cap_row; j < R; ++j) {
+    const int nl = g.count(j), nu = j + 1 < R ? g.count(j + 1) : 1;
+    std::vector<std::array<std::pair<int, int>, 3>> right;
+    int m = 0, p = 0;
+    while (m < nl / 2 || p < nu / 2) {
+      // Advance the ring whose next vertex comes first in azimuth (the upper one on a tie).
+      const bool lower = p >= nu / 2 || (m < nl / 2 && g.ring_theta(m + 1, j) < g.ring_theta(p + 1, j + 1));
+      if (lower) right.push_back({std::pair{m, j}, std::pair{m + 1, j}, std::pair{p, j + 1}}), ++m;
+      else right.push_back({std::pair{m, j}, std::pair{p + 1, j + 1}, std::pair{p, j + 1}}), ++p;
+    }
+    for (const auto& t : right) {
+      add_tri(kCap, t);
+      auto mir = [&](std::pair<int, int> qj) {
+        const int n = qj.second == j ? nl : nu;
+        return std::pair{(n - qj.first) % n, qj.second};
+      };
+      add_tri(kCap, {mir(t[0]), mir(t[2]), mir(t[1])});
+    }
+  }
 
   // Parts from the analytic regions, then made connected.
   t.vertex_part.resize(pos.size());
@@ -167,14 +187,14 @@ HeadTemplate builtin_head_template(const BuiltinHeadOptions& o) {
     return best;
   };
   int32_t nose_tip = -1;
-  for (int j = 0; j < R; ++j)
+  for (int j = 0; j <= g.cap_row; ++j)
     if (nose_tip < 0 || pos[static_cast<size_t>(g.vertex(half, j))].z() > pos[static_cast<size_t>(nose_tip)].z())
       nose_tip = g.vertex(half, j);
   const int32_t eye_outer_r = nearest({-(shape.eye_c.x() + 1.35), shape.eye_c.y() + 0.1, 7.6}, -1);
   const int32_t eye_inner_r = nearest({-(shape.eye_c.x() - 1.35), shape.eye_c.y() - 0.05, 8.2}, -1);
   const int32_t mouth_r = nearest({-shape.mouth_half_width, shape.mouth_y, 9.0}, -1);
   int32_t chin = -1;  // the lowest centre-line vertex in front of the jaw (menton)
-  for (int j = 0; j < R; ++j) {
+  for (int j = 0; j <= g.cap_row; ++j) {
     const V3 p = pos[static_cast<size_t>(g.vertex(half, j))];
     if (p.z() > shape.chin_c.z() - 1.0 && p.y() < shape.chin_c.y() && (chin < 0 || p.y() < pos[static_cast<size_t>(chin)].y()))
       chin = g.vertex(half, j);

@@ -11,9 +11,10 @@ namespace hf::data::builtin {
 
 namespace {
 
-// Column azimuths: symmetric about 0 (column C/2 looks along +z, column 0 at the back), denser over the face.
-std::vector<double> column_thetas(int C) {
-  auto weight = [](double th) { return 1.0 + 1.3 * std::exp(-(th / (60 * kDeg)) * (th / (60 * kDeg))); };
+// Column azimuths: symmetric about 0 (column C/2 looks along +z, column 0 at the back), denser over the face by up
+// to 1 + `face` times.
+std::vector<double> column_thetas(int C, double face = 1.3) {
+  auto weight = [face](double th) { return 1.0 + face * std::exp(-(th / (60 * kDeg)) * (th / (60 * kDeg))); };
   const int n = 4000;
   std::vector<double> cum(n + 1, 0.0);  // cumulative weight over [-pi, 0]
   for (int k = 0; k < n; ++k) cum[k + 1] = cum[k] + weight(-std::numbers::pi + (k + 0.5) * std::numbers::pi / n);
@@ -32,7 +33,24 @@ std::vector<double> column_thetas(int C) {
   return th;
 }
 
+// Vertices of the cap's ring k (1 next to the crown .. K = the grid ring cap_row, which has C): 6 at k = 1, so the
+// crown has 6 neighbours, growing to C at k = K, about linearly (6k plus a quadratic share of the rest), so every ring
+// vertex keeps about 6 neighbours; even, so that each ring has a vertex at the front and one at the back.
+int cap_ring_count(int k, int K, int C) {
+  if (k >= K) return C;
+  const double t = K > 1 ? static_cast<double>(k - 1) / (K - 1) : 0.0;
+  const int n = 2 * static_cast<int>(std::lround((6.0 * k + (C - 6.0 * K) * t * t) / 2));
+  return std::clamp(n, 6, C);
+}
+
 }  // namespace
+
+int Grid::mirror(int v) const {
+  if (v == crown()) return v;
+  const int j = static_cast<int>(std::upper_bound(ring_start.begin(), ring_start.end(), v) - ring_start.begin()) - 1;
+  const int n = count(j), m = v - ring_start[static_cast<size_t>(j)];
+  return ring_start[static_cast<size_t>(j)] + (n - m) % n;
+}
 
 // Rings placed at equal steps of a weighted mean meridian length (the face band gets more rings).
 Grid make_grid(const BuiltinHeadOptions& o, const HeadShape& s) {
@@ -92,18 +110,50 @@ Grid make_grid(const BuiltinHeadOptions& o, const HeadShape& s) {
     ++g.cap_row;
   HF_CHECK(g.cap_row > g.jaw_row + 2 && g.cap_row < g.R - 2 && g.jaw_row >= 2,
            "builtin head: rows = ", g.R, " is too few for the neck, face and cap charts (use at least 16)");
+  // The crown cap (issue 18): above cap_row the rings shrink to 6 vertices around the crown instead of C each, so no
+  // vertex has more than 8 neighbours (one crown vertex of C neighbours made a spike in F's heads). A ring's
+  // azimuths lose the face's extra density towards the crown; its elevations follow the grid's ring at each azimuth.
+  const int K = g.R - g.cap_row;
+  g.cap_theta.assign(static_cast<size_t>(g.R), {});
+  g.cap_phi.assign(static_cast<size_t>(g.R), {});
+  for (int j = g.cap_row + 1; j < g.R; ++j) {
+    const int k = g.R - j;
+    const int n = std::min(cap_ring_count(k, K, g.C), j > g.cap_row + 1 ? g.count(j - 1) : g.C);
+    g.cap_theta[static_cast<size_t>(j)] = column_thetas(n, 1.3 * k / K);
+    std::vector<double>& ph = g.cap_phi[static_cast<size_t>(j)];
+    ph.resize(static_cast<size_t>(n));
+    for (int m = 0; m <= n / 2; ++m) {  // the right half (theta in [-pi, 0]), interpolated between columns; mirrored
+      const double th = g.cap_theta[static_cast<size_t>(j)][static_cast<size_t>(m)];
+      int i = 0;
+      while (i + 1 < g.C / 2 && g.theta[static_cast<size_t>(i + 1)] < th) ++i;
+      const double t0 = g.theta[static_cast<size_t>(i)], t1 = g.theta[static_cast<size_t>(i + 1)];
+      const double f = std::clamp((th - t0) / (t1 - t0), 0.0, 1.0);
+      ph[static_cast<size_t>(m)] = (1 - f) * g.phi[static_cast<size_t>(i)][static_cast<size_t>(j)] +
+                                   f * g.phi[static_cast<size_t>(i + 1)][static_cast<size_t>(j)];
+    }
+    for (int m = 1; m < n / 2; ++m) ph[static_cast<size_t>(n - m)] = ph[static_cast<size_t>(m)];
+  }
+  g.ring_start.assign(static_cast<size_t>(g.R + 1), 0);
+  for (int j = 0; j < g.R; ++j) g.ring_start[static_cast<size_t>(j + 1)] = g.ring_start[static_cast<size_t>(j)] + g.count(j);
   return g;
 }
 
 std::vector<V3> grid_positions(const Grid& g, const HeadShape& s, const std::vector<V3>* near) {
-  std::vector<V3> pos(static_cast<size_t>(g.R * g.C + 1));
+  std::vector<V3> pos(static_cast<size_t>(g.num_vertices()));
   auto start = [&](int v) { return near ? std::min(kMaxRay, len((*near)[static_cast<size_t>(v)] - kCentre) + 3.0) : kMaxRay; };
   parallel_for(g.C, [&](int64_t i) {
-    for (int j = 0; j < g.R; ++j) {
+    for (int j = 0; j <= g.cap_row; ++j) {
       const int v = g.vertex(static_cast<int>(i), j);
       pos[static_cast<size_t>(v)] = surface_point(g.theta[static_cast<size_t>(i)],
                                                   g.phi[static_cast<size_t>(i)][static_cast<size_t>(j)], s, start(v));
     }
+  });
+  const int cap0 = g.ring_start[static_cast<size_t>(g.cap_row + 1)];
+  parallel_for(g.crown() - cap0, [&](int64_t k) {
+    const int v = cap0 + static_cast<int>(k);
+    const int j = static_cast<int>(std::upper_bound(g.ring_start.begin(), g.ring_start.end(), v) - g.ring_start.begin()) - 1;
+    const int m = v - g.ring_start[static_cast<size_t>(j)];
+    pos[static_cast<size_t>(v)] = surface_point(g.ring_theta(m, j), g.ring_phi(m, j), s, start(v));
   });
   pos[static_cast<size_t>(g.crown())] = surface_point(0.0, 90 * kDeg, s, start(g.crown()));
   return pos;
@@ -136,21 +186,28 @@ ChartUv unfold_band(const Grid& g, const std::vector<V3>& pos, int q0, int q1, i
   return c;
 }
 
-// The crown cap in polar form: angle = azimuth, radius = mean meridian distance to the crown.
+// The crown cap in polar form: angle = azimuth, radius = mean meridian distance to the crown (each ring vertex's
+// distance to the ring above at its azimuth, interpolated along that ring).
 ChartUv unfold_cap(const Grid& g, const std::vector<V3>& pos) {
+  auto above = [&](int j, double th) {  // ring j + 1 at azimuth th
+    if (j == g.R - 1) return pos[static_cast<size_t>(g.crown())];
+    const int n = g.count(j + 1);
+    int m = 0;  // the ring's azimuths increase from -pi with m
+    while (m + 1 < n && g.ring_theta(m + 1, j + 1) <= th) ++m;
+    const double t0 = g.ring_theta(m, j + 1), t1 = m + 1 < n ? g.ring_theta(m + 1, j + 1) : std::numbers::pi;
+    const double f = std::clamp((th - t0) / std::max(t1 - t0, 1e-300), 0.0, 1.0);
+    return V3((1 - f) * pos[static_cast<size_t>(g.vertex(m, j + 1))] + f * pos[static_cast<size_t>(g.vertex(m + 1, j + 1))]);
+  };
   ChartUv c;
   std::vector<double> rho(static_cast<size_t>(g.R + 1), 0.0);
   for (int j = g.R - 1; j >= g.cap_row; --j) {
     double sum = 0;
-    for (int i = 0; i < g.C; ++i) {
-      const V3 above = j == g.R - 1 ? pos[static_cast<size_t>(g.crown())] : pos[static_cast<size_t>(g.vertex(i, j + 1))];
-      sum += len(pos[static_cast<size_t>(g.vertex(i, j))] - above);
-    }
-    rho[static_cast<size_t>(j)] = rho[static_cast<size_t>(j + 1)] + sum / g.C;
+    for (int i = 0; i < g.count(j); ++i) sum += len(pos[static_cast<size_t>(g.vertex(i, j))] - above(j, g.ring_theta(i, j)));
+    rho[static_cast<size_t>(j)] = rho[static_cast<size_t>(j + 1)] + sum / g.count(j);
   }
   for (int j = g.cap_row; j < g.R; ++j)
-    for (int i = 0; i < g.C; ++i) {
-      const double th = g.theta[static_cast<size_t>(i)], r = rho[static_cast<size_t>(j)];
+    for (int i = 0; i < g.count(j); ++i) {
+      const double th = g.ring_theta(i, j), r = rho[static_cast<size_t>(j)];
       c.put(i, j, r * std::sin(th), -r * std::cos(th));  // seen from above: the face at the bottom, not mirrored
     }
   c.put(0, g.R, 0, 0);  // the crown

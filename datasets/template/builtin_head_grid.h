@@ -12,13 +12,28 @@
 namespace hf::data::builtin {
 
 struct Grid {
-  int C = 0, R = 0;                  // columns, rings; vertex (i, j) = j * C + i, crown = R * C
+  // Rings 0 .. cap_row hold C vertices each, vertex (i, j) = j * C + i; the cap's rings cap_row + 1 .. R - 1 hold
+  // fewer (cap_count), numbered after them ring by ring; the crown vertex is the last.
+  int C = 0, R = 0;                  // columns, rings
   std::vector<double> theta;         // [C]
-  std::vector<std::vector<double>> phi;  // [C][R] elevation of each ring vertex
+  std::vector<std::vector<double>> phi;  // [C][R] elevation of each ring vertex (rings above cap_row: see cap_*)
   int face_half = 0;                 // face chart: columns C/2 - face_half .. C/2 + face_half
   int jaw_row = 0, cap_row = 0;      // neck band rows [0, jaw_row], face/back rows [jaw_row, cap_row], cap above
-  int vertex(int i, int j) const { return j * C + ((i % C) + C) % C; }
-  int crown() const { return R * C; }
+  std::vector<std::vector<double>> cap_theta, cap_phi;  // [R][n] for the cap's rings (empty for rings <= cap_row)
+  std::vector<int> ring_start;       // [R + 1] first vertex of each ring; ring_start[R] is the crown
+  int count(int j) const { return j <= cap_row ? C : static_cast<int>(cap_theta[static_cast<size_t>(j)].size()); }
+  int vertex(int i, int j) const { return ring_start[static_cast<size_t>(j)] + ((i % count(j)) + count(j)) % count(j); }
+  int crown() const { return ring_start[static_cast<size_t>(R)]; }
+  int num_vertices() const { return crown() + 1; }
+  double ring_theta(int i, int j) const {
+    return j <= cap_row ? theta[static_cast<size_t>(i)] : cap_theta[static_cast<size_t>(j)][static_cast<size_t>(i)];
+  }
+  double ring_phi(int i, int j) const {
+    return j <= cap_row ? phi[static_cast<size_t>(i)][static_cast<size_t>(j)]
+                        : cap_phi[static_cast<size_t>(j)][static_cast<size_t>(i)];
+  }
+  // The mirror image (x -> -x) of vertex v.
+  int mirror(int v) const;
 };
 
 Grid make_grid(const BuiltinHeadOptions& o, const HeadShape& s);

@@ -79,7 +79,8 @@ GeometryTrainer::GeometryTrainer(const Config& cfg, train::TrainerOptions option
       data_.vertices, 0, Tensor::from_vector<int64_t>(train_, {static_cast<int64_t>(train_.size())}));
   const mesh_vae::PartVaeConfig pc = part_vae_config(cfg);
   const mesh_vae::TemplateHierarchy h =
-      mesh_vae::build_template_hierarchy(data_.tmpl, pc.full_factors, pc.part_factors, pc.hierarchy_cache);
+      mesh_vae::build_template_hierarchy(data_.tmpl, pc.full_factors, pc.part_factors, pc.hierarchy_cache,
+                                         mesh_vae::parse_mirror_hierarchy(pc.mirror_hierarchy));
   model_ = std::make_shared<mesh_vae::GeometryGenerator>(data_.tmpl, h, pc, label_classes(data_),
                                                          mesh_vae::class_groups(data_, train_), init_);
   model_->vae().fit_scaler(train_vertices_);

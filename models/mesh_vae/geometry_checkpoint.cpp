@@ -2,6 +2,7 @@
 // buffers, and the reading back (see geometry_checkpoint.h; issue 6, spec §2.2).
 #include "models/mesh_vae/geometry_checkpoint.h"
 
+#include <algorithm>
 #include <array>
 #include <type_traits>
 
@@ -92,8 +93,9 @@ data::HeadTemplate read_template(const std::filesystem::path& file, const NamedT
 
 }  // namespace
 
-void register_arch_buffers(Module& holder, const PartVaeConfig& cfg) {
+void register_arch_buffers(Module& holder, const PartVaeConfig& cfg, bool mirrored) {
   for (const auto& [key, t] : part_vae_options().record(cfg)) holder.register_buffer(key, t);
+  if (mirrored) holder.register_buffer("mirror_hierarchy", int64_tensor({1}));
 }
 
 void register_template_buffers(Module& t, const data::HeadTemplate& tmpl) {
@@ -142,6 +144,8 @@ GeometryCheckpoint read_geometry_checkpoint(const std::filesystem::path& file) {
   out.head_template = read_template(file, b);
   out.arch = part_vae_options().from_record([&](const std::string& key) { return stored(file, b, "arch." + key); },
                                             "checkpoint " + file.string() + ": buffer 'arch.");
+  const auto mirrored = std::find_if(b.begin(), b.end(), [](const auto& x) { return x.first == "arch.mirror_hierarchy"; });
+  out.arch.mirror_hierarchy = mirrored != b.end() && to_dtype(mirrored->second, DType::i64).to_vector<int64_t>().at(0) != 0 ? "on" : "off";
   const std::string lp = "labels.", sp = "latent_stats.", mean_suffix = ".mean";
   for (const auto& [n, x] : b) {
     if (n.rfind(lp, 0) == 0) out.labels.push_back({n.substr(lp.size()), split_lines(tensor_text(x))});

@@ -4,7 +4,8 @@
 // encoder means — stored as the module's buffers (the checkpoint format holds tensors), under these dotted names:
 //   vae.*                                 PartVae parameters and its scaler buffers
 //   arch.{cheb_k,part_latent}             int64 [1]; arch.{encoder_channels,decoder_channels,full_factors,
-//                                         part_factors} int64 [n]
+//                                         part_factors} int64 [n]; arch.mirror_hierarchy int64 [1] = 1 only when
+//                                         the hierarchy was decimated mirror-symmetrically (absent: plain QSlim)
 //   template.{positions f32 [V,3], faces i64 [F,3], uvs f32 [T,2], face_uvs i64 [F,3], vertex_part i64 [V],
 //            masks u8 [5,R,R], landmarks i64 [L], identity_basis f32 [K,V,3] (when the template has one)}
 //   template.{name,attribution,landmark_names,hash}   UTF-8 bytes (u8 [n]; landmark names joined by '\n')
@@ -31,7 +32,8 @@ inline constexpr const char* kGeometryModelType = "part_vae";
 
 // Writers: each registers one part of the layout as buffers of `holder` (the module registered under the part's
 // prefix: "arch", "template", "labels").
-void register_arch_buffers(Module& holder, const PartVaeConfig& cfg);
+// `mirrored`: the hierarchy was decimated mirror-symmetrically, recorded as arch.mirror_hierarchy = 1 (absent: plain).
+void register_arch_buffers(Module& holder, const PartVaeConfig& cfg, bool mirrored);
 void register_template_buffers(Module& holder, const data::HeadTemplate& t);
 void register_label_buffers(Module& holder, const std::vector<LabelClasses>& labels);
 // One group's statistics under `holder` ("latent_stats.<group>"): mean 0, std 1, count 0 until filled.

@@ -28,7 +28,7 @@ GeometryGenerator::GeometryGenerator(const data::HeadTemplate& tmpl, const Templ
            "geometry model: the hierarchy's full mesh has ", hierarchy.full.num_vertices.front(),
            " vertices, the template ", tmpl_.num_vertices());
   vae_ = register_module("vae", std::make_shared<PartVae>(hierarchy, cfg, gen));
-  register_arch_buffers(*register_module("arch", std::make_shared<Module>()), cfg);
+  register_arch_buffers(*register_module("arch", std::make_shared<Module>()), cfg, hierarchy.mirrored);
   register_template_buffers(*register_module("template", std::make_shared<Module>()), tmpl_);
   register_label_buffers(*register_module("labels", std::make_shared<Module>()), labels_);
 
@@ -51,7 +51,8 @@ std::unique_ptr<GeometryGenerator> GeometryGenerator::load(const fs::path& file,
   const GeometryCheckpoint ck = read_geometry_checkpoint(file);
   const PartVaeConfig& cfg = ck.arch;
   const TemplateHierarchy h =
-      build_template_hierarchy(ck.head_template, cfg.full_factors, cfg.part_factors, hierarchy_cache);
+      build_template_hierarchy(ck.head_template, cfg.full_factors, cfg.part_factors, hierarchy_cache,
+                               parse_mirror_hierarchy(cfg.mirror_hierarchy));
   Generator gen(0, 0);
   auto model = std::make_unique<GeometryGenerator>(ck.head_template, h, cfg, ck.labels, ck.groups, gen);
   io::restore_module(file, "model", ck.checkpoint.model, *model);

@@ -57,6 +57,10 @@ const OptionList<PartVaeConfig>& part_vae_options() {
     o.add("part_factors", &PartVaeConfig::part_factors, "down-sampling factors of each part's sub-mesh")
         .at_least(2)
         .items_at_least(1);
+    o.add_choice("mirror_hierarchy", &PartVaeConfig::mirror_hierarchy, {"off", "on", "auto"},
+                 "decimate the mesh hierarchy mirror-symmetrically about x = 0, so the midline is down-sampled like "
+                 "any other column (auto: when the template is symmetric)",
+                 Recorded::no);
     o.add("hierarchy_cache", &PartVaeConfig::hierarchy_cache,
           "HDF5 cache of the mesh hierarchy, keyed by template hash and factors (empty: build every run)", Recorded::no);
     o.check(KeyCheck{.key = "encoder_channels", .test = [](const Config& c) -> std::optional<std::string> {

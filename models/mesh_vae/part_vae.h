@@ -30,6 +30,9 @@ struct PartVaeConfig {
   std::vector<int64_t> decoder_channels{32, 16};  // one up-sampling + ChebConv per entry (full_factors.size())
   std::vector<int64_t> full_factors{2, 2}, part_factors{2, 2};
   std::filesystem::path hierarchy_cache;  // a run-time option: not part of the checkpoint's record
+  // off, on or auto (MirrorHierarchy). Recorded apart (geometry_checkpoint.h): the buffer arch.mirror_hierarchy only
+  // when the hierarchy was built mirrored, so checkpoints written before the option load as they were trained.
+  std::string mirror_hierarchy = "off";
 };
 
 // The options of PartVaeConfig, declared once: the config schema of `model: {type: part_vae}`, its reading and the

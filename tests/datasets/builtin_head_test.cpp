@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <numbers>
 
 #include "datasets/template/template_checks.h"
 #include "datasets/template/uv_raster.h"
@@ -174,27 +175,97 @@ TEST(BuiltinHead, MirrorSymmetric) {
   }
 }
 
-// F's Chebyshev filters see the mesh graph: the centre columns (front centre line and back seam) must not differ
-// from the rest. An earlier layout gave them 4 and 8 neighbours in turn, and F's heads a line down the middle.
-TEST(BuiltinHead, CentreColumnsHaveSixNeighbours) {
-  const HeadTemplate& t = head();
+std::vector<std::set<int32_t>> neighbours(const HeadTemplate& t) {
   std::vector<std::set<int32_t>> nb(static_cast<size_t>(t.num_vertices()));
   for (const auto& f : t.mesh.faces)
     for (int k = 0; k < 3; ++k) {
       nb[static_cast<size_t>(f[k])].insert(f[(k + 1) % 3]);
       nb[static_cast<size_t>(f[k])].insert(f[(k + 2) % 3]);
     }
-  const BuiltinHeadOptions o;
-  int centre = 0;
-  // Rings 1 .. rows - 2: the neck ring is the boundary and the top ring meets the crown vertex.
-  for (int j = 1; j + 1 < o.rows; ++j)
-    for (int i : {0, o.columns / 2}) {
-      const size_t v = static_cast<size_t>(j * o.columns + i);
-      ASSERT_NEAR(P(static_cast<int32_t>(v))[0], 0.f, 1e-5) << "vertex " << v << " should be on the centre line";
-      EXPECT_EQ(nb[v].size(), 6u) << "centre-column vertex " << v << " (ring " << j << ")";
-      ++centre;
+  return nb;
+}
+
+// F's Chebyshev filters see the mesh graph: the centre columns (front centre line and back seam) must not differ
+// from the rest. An earlier layout gave them 4 and 8 neighbours in turn, and F's heads a line down the middle.
+// One vertex is left with 4, at the back of the crown cap: the back seam's quads send 3 edges up where the front's
+// send 1, and a mirror-symmetric cap closing on one crown vertex needs the front's count on both seams.
+TEST(BuiltinHead, CentreColumnsHaveSixNeighbours) {
+  const HeadTemplate& t = head();
+  const auto nb = neighbours(t);
+  int centre = 0, four = 0;
+  // Every centre-line vertex but those of the neck ring (the boundary).
+  for (size_t v = 0; v < nb.size(); ++v) {
+    const auto p = P(static_cast<int32_t>(v));
+    if (std::abs(p[0]) > 1e-5f || p[1] < -18.99f) continue;
+    ++centre;
+    if (nb[v].size() == 4 && p[2] < 0 && p[1] > 5) {
+      ++four;
+      continue;
     }
-  EXPECT_EQ(centre, 2 * (o.rows - 2));
+    EXPECT_EQ(nb[v].size(), 6u) << "centre-line vertex " << v << " at y = " << p[1] << ", z = " << p[2];
+  }
+  EXPECT_LE(four, 1);
+  EXPECT_GE(centre, 2 * (BuiltinHeadOptions{}.rows - 2));
+}
+
+// The crown (issue 18): once one vertex of 96 neighbours, a spike in F's heads; now rings of fewer vertices close the
+// cap, no vertex has more than 8 neighbours, and the surface there is smooth in the mesh as in the shape.
+TEST(BuiltinHead, CrownCapHasNoPole) {
+  const HeadTemplate& t = head();
+  const auto nb = neighbours(t);
+  int32_t crown = 0;
+  size_t max_valence = 0;
+  for (size_t v = 0; v < nb.size(); ++v) {
+    max_valence = std::max(max_valence, nb[v].size());
+    if (P(static_cast<int32_t>(v))[1] > P(crown)[1]) crown = static_cast<int32_t>(v);
+  }
+  EXPECT_LE(max_valence, 8u);
+  EXPECT_EQ(nb[static_cast<size_t>(crown)].size(), 6u);
+  // Angle-weighted vertex normals (as the renderer shades) within 4 cm of the crown: each within 3 degrees of its
+  // neighbours' mean, the crown's pointing up.
+  std::vector<std::array<double, 3>> n(nb.size(), {0, 0, 0});
+  for (const auto& f : t.mesh.faces) {
+    std::array<std::array<double, 3>, 3> p{};
+    for (int c = 0; c < 3; ++c)
+      for (int x = 0; x < 3; ++x) p[static_cast<size_t>(c)][static_cast<size_t>(x)] = P(f[c])[x];
+    auto sub = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+      return std::array<double, 3>{a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+    };
+    auto unit = [](std::array<double, 3> a) {
+      const double l = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+      for (double& x : a) x /= l;
+      return a;
+    };
+    const auto e1 = sub(p[1], p[0]), e2 = sub(p[2], p[0]);
+    const auto fn = unit({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]});
+    for (int c = 0; c < 3; ++c) {
+      const auto a = unit(sub(p[static_cast<size_t>((c + 1) % 3)], p[static_cast<size_t>(c)]));
+      const auto b = unit(sub(p[static_cast<size_t>((c + 2) % 3)], p[static_cast<size_t>(c)]));
+      const double angle = std::acos(std::clamp(a[0] * b[0] + a[1] * b[1] + a[2] * b[2], -1.0, 1.0));
+      for (int x = 0; x < 3; ++x) n[static_cast<size_t>(f[c])][static_cast<size_t>(x)] += angle * fn[static_cast<size_t>(x)];
+    }
+  }
+  for (auto& v : n) {
+    const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (double& x : v) x /= l;
+  }
+  EXPECT_GT(n[static_cast<size_t>(crown)][1], std::cos(3 * std::numbers::pi / 180));
+  int near_crown = 0;
+  double worst = 0;
+  for (size_t v = 0; v < nb.size(); ++v) {
+    double d2 = 0;
+    for (int x = 0; x < 3; ++x) d2 += (P(static_cast<int32_t>(v))[x] - P(crown)[x]) * (P(static_cast<int32_t>(v))[x] - P(crown)[x]);
+    if (d2 > 16) continue;
+    std::array<double, 3> m{0, 0, 0};
+    for (int32_t w : nb[v])
+      for (int x = 0; x < 3; ++x) m[static_cast<size_t>(x)] += n[static_cast<size_t>(w)][static_cast<size_t>(x)];
+    const double ml = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+    const double c = (m[0] * n[v][0] + m[1] * n[v][1] + m[2] * n[v][2]) / ml;
+    worst = std::max(worst, std::acos(std::min(1.0, c)) * 180 / std::numbers::pi);
+    ++near_crown;
+  }
+  EXPECT_GE(near_crown, 20);
+  EXPECT_LT(worst, 3.0) << "degrees between a crown-area vertex normal and its neighbours' mean";
 }
 
 TEST(BuiltinHead, Masks) {

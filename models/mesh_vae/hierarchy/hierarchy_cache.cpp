@@ -2,7 +2,7 @@
 // up-sampling entries of every level; down-sampling matrices and Laplacians are rebuilt from them on reading.
 //
 // Layout: / attrs format = "headforge-mesh-hierarchy", version = 1, template_hash, full_factors and part_factors
-// ("4,4"), content_sha256 (io::tensors_sha256 over every dataset below, by path); groups /full and
+// ("4,4"), mirrored (1 for mirror-symmetric decimation; absent in files written before it: 0), content_sha256 (io::tensors_sha256 over every dataset below, by path); groups /full and
 // /parts/<name> (part_names() order, with dataset `vertices`), each holding num_vertices [L+1], faces/<l> [F,3]
 // (int32), kept/<l> [V_{l+1}], up/<l>/rows, up/<l>/cols (int64) and up/<l>/values (float64).
 #include "models/mesh_vae/hierarchy/hierarchy_cache.h"
@@ -120,6 +120,7 @@ void write_hierarchy_cache(const std::filesystem::path& file, const TemplateHier
     f.set_attr("/", "template_hash", h.template_hash);
     f.set_attr("/", "full_factors", factors_str(h.full_factors));
     f.set_attr("/", "part_factors", factors_str(h.part_factors));
+    f.set_attr("/", "mirrored", static_cast<int64_t>(h.mirrored));
     f.set_attr("/", "parts", names);
     f.set_attr("/", "content_sha256", digest);
     for (const auto& [name, t] : all) {
@@ -132,7 +133,7 @@ void write_hierarchy_cache(const std::filesystem::path& file, const TemplateHier
 std::optional<TemplateHierarchy> read_hierarchy_cache(const std::filesystem::path& file,
                                                       const std::string& template_hash,
                                                       const std::vector<int64_t>& full_factors,
-                                                      const std::vector<int64_t>& part_factors,
+                                                      const std::vector<int64_t>& part_factors, bool mirrored,
                                                       std::string& why_not) {
   why_not.clear();
   const io::H5File f = io::H5File::open(file);
@@ -153,6 +154,11 @@ std::optional<TemplateHierarchy> read_hierarchy_cache(const std::filesystem::pat
     why_not = "it was built with factors [" + ff + "] / parts [" + pf + "]";
     return std::nullopt;
   }
+  const bool file_mirrored = f.has_attr("/", "mirrored") && f.attr_int("/", "mirrored") != 0;
+  if (file_mirrored != mirrored) {
+    why_not = file_mirrored ? "it was decimated mirror-symmetrically" : "it was not decimated mirror-symmetrically";
+    return std::nullopt;
+  }
   const std::vector<std::string> names = f.attr_strings("/", "parts");
   HF_CHECK(names == data::part_names(), fname, ": attribute 'parts' does not list the ", data::part_names().size(),
            " part names in order");
@@ -161,6 +167,7 @@ std::optional<TemplateHierarchy> read_hierarchy_cache(const std::filesystem::pat
   h.template_hash = template_hash;
   h.full_factors = full_factors;
   h.part_factors = part_factors;
+  h.mirrored = mirrored;
   NamedTensors seen;
   h.full = read_hierarchy(f, "/full", full_factors.size(), seen);
   for (const std::string& name : names) {

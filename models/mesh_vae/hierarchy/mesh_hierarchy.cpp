@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <utility>
 
 #include "framework/core/error.h"
@@ -50,7 +51,44 @@ SparseMatrixPtr selection_matrix(int64_t fine_vertices, const std::vector<int64_
                                      std::vector<double>(kept.size(), 1.0));
 }
 
-MeshHierarchy build_hierarchy(const io::TriMesh& mesh, const std::vector<int64_t>& factors, const std::string& what) {
+std::optional<std::vector<int32_t>> mirror_vertices(const std::vector<std::array<float, 3>>& positions,
+                                                    double tolerance) {
+  // Cells of size `tolerance`: a vertex's mirror point is searched in the 27 cells around it.
+  auto cell = [&](double x) { return static_cast<int64_t>(std::floor(x / tolerance)); };
+  std::map<std::array<int64_t, 3>, std::vector<int32_t>> grid;
+  for (size_t v = 0; v < positions.size(); ++v)
+    grid[{cell(positions[v][0]), cell(positions[v][1]), cell(positions[v][2])}].push_back(static_cast<int32_t>(v));
+  std::vector<int32_t> mirror(positions.size(), -1);
+  for (size_t v = 0; v < positions.size(); ++v) {
+    const std::array<double, 3> q{-positions[v][0], positions[v][1], positions[v][2]};
+    double best = tolerance * tolerance;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find({cell(q[0]) + dx, cell(q[1]) + dy, cell(q[2]) + dz});
+          if (it == grid.end()) continue;
+          for (int32_t w : it->second) {
+            double d = 0;
+            for (int k = 0; k < 3; ++k) d += (positions[w][k] - q[k]) * (positions[w][k] - q[k]);
+            if (d <= best) best = d, mirror[v] = w;
+          }
+        }
+    if (mirror[v] < 0) return std::nullopt;
+  }
+  for (size_t v = 0; v < mirror.size(); ++v)
+    if (mirror[mirror[v]] != static_cast<int32_t>(v)) return std::nullopt;
+  return mirror;
+}
+
+MirrorHierarchy parse_mirror_hierarchy(const std::string& value) {
+  if (value == "off") return MirrorHierarchy::off;
+  if (value == "on") return MirrorHierarchy::on;
+  HF_CHECK(value == "auto", "mirror_hierarchy is '", value, "', expected off, on or auto");
+  return MirrorHierarchy::automatic;
+}
+
+MeshHierarchy build_hierarchy(const io::TriMesh& mesh, const std::vector<int64_t>& factors, const std::string& what,
+                              const std::vector<int32_t>& mirror_map) {
   HF_CHECK(mesh.num_faces() > 0, what, ": a mesh hierarchy needs faces (the mesh has ", mesh.num_vertices(),
            " vertices and none)");
   for (size_t l = 0; l < factors.size(); ++l)
@@ -60,6 +98,9 @@ MeshHierarchy build_hierarchy(const io::TriMesh& mesh, const std::vector<int64_t
   for (size_t i = 0; i < positions.size(); ++i)
     for (int k = 0; k < 3; ++k) positions[i][k] = mesh.positions[i][k];
 
+  std::vector<int32_t> mirror = mirror_map;  // this level's
+  HF_CHECK(mirror.empty() || static_cast<int64_t>(mirror.size()) == mesh.num_vertices(), what, ": the mirror map has ",
+           mirror.size(), " entries for ", mesh.num_vertices(), " vertices");
   MeshHierarchy h;
   h.num_vertices.push_back(mesh.num_vertices());
   h.faces.push_back(mesh.faces);
@@ -70,16 +111,35 @@ MeshHierarchy build_hierarchy(const io::TriMesh& mesh, const std::vector<int64_t
     const std::string level_what = what + ", level " + std::to_string(l + 1);
     HF_CHECK(target >= 3, level_what, ": ", nv, " vertices / factor ", factors[l], " leaves ", target,
              " (a level needs at least 3, one triangle); the mesh is too small for the factors");
-    Decimation d = qslim_decimate(positions, h.faces.back(), target, level_what);
+    Decimation d = mirror.empty() ? qslim_decimate(positions, h.faces.back(), target, level_what)
+                                  : qslim_decimate_mirrored(positions, h.faces.back(), mirror, target, level_what);
+    const int64_t kept = static_cast<int64_t>(d.kept.size());
 
     h.down.push_back(selection_matrix(nv, d.kept));
-    h.up.push_back(barycentric_upsampling(positions, d.kept, d.faces, level_what));
+    SparseMatrixPtr up = barycentric_upsampling(positions, d.kept, d.faces, level_what);
+    if (!mirror.empty()) {
+      // A midline vertex is as near a triangle on the left as its mirror on the right: take both halves' weights.
+      std::vector<int32_t> coarse_of(static_cast<size_t>(nv), -1), coarse_mirror(static_cast<size_t>(kept));
+      for (int64_t i = 0; i < kept; ++i) coarse_of[d.kept[i]] = static_cast<int32_t>(i);
+      for (int64_t i = 0; i < kept; ++i) coarse_mirror[i] = coarse_of[mirror[d.kept[i]]];
+      SparseMatrix::Triplets t = up->to_triplets();
+      const size_t n = t.values.size();
+      for (size_t e = 0; e < n; ++e) {
+        t.values[e] *= 0.5;
+        t.rows.push_back(mirror[t.rows[e]]);
+        t.cols.push_back(coarse_mirror[t.cols[e]]);
+        t.values.push_back(t.values[e]);
+      }
+      up = SparseMatrix::from_triplets(nv, kept, t.rows, t.cols, t.values);
+      mirror = std::move(coarse_mirror);
+    }
+    h.up.push_back(std::move(up));
 
     std::vector<std::array<double, 3>> coarse(d.kept.size());
     for (size_t i = 0; i < coarse.size(); ++i) coarse[i] = positions[d.kept[i]];
     positions = std::move(coarse);
-    h.num_vertices.push_back(target);
-    h.laplacians.push_back(chebyshev_laplacian(target, d.faces));
+    h.num_vertices.push_back(kept);
+    h.laplacians.push_back(chebyshev_laplacian(kept, d.faces));
     h.faces.push_back(std::move(d.faces));
     h.kept.push_back(std::move(d.kept));
   }

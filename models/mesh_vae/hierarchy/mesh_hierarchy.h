@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,13 +40,28 @@ struct TemplateHierarchy {
   std::vector<int64_t> full_factors, part_factors;
   MeshHierarchy full;
   std::vector<PartMesh> parts;  // part_names() order
+  bool mirrored = false;        // built with mirror-symmetric decimation (see MirrorHierarchy)
   bool from_cache = false;      // read from cache_file rather than built
   std::string cache_warning;    // why an unusable cache file was rebuilt ("" when it was fine or absent)
 };
 
-// Builds the hierarchy of a mesh (positions drive the quadrics; they never move). Errors name `what`.
+// Builds the hierarchy of a mesh (positions drive the quadrics; they never move). Errors name `what`. With a
+// `mirror` map (mirror[v]: v's mirror image in x, see mirror_vertices), every level is decimated mirror-symmetrically
+// (qslim_decimate_mirrored, which may keep one vertex more than ceil(V_l / factor)) and its up-sampling averaged with
+// its mirror image, so that down- and up-sampling commute with the mirror.
 MeshHierarchy build_hierarchy(const io::TriMesh& mesh, const std::vector<int64_t>& factors,
-                              const std::string& what = "mesh");
+                              const std::string& what = "mesh", const std::vector<int32_t>& mirror = {});
+
+// The mirror image (x -> -x) of every vertex: the vertex within `tolerance` of (-x, y, z), itself on the midline;
+// std::nullopt when some vertex has none or the pairing is not one to one.
+std::optional<std::vector<int32_t>> mirror_vertices(const std::vector<std::array<float, 3>>& positions,
+                                                    double tolerance);
+
+// Whether a template's hierarchy is decimated mirror-symmetrically (issue 18): off (plain QSlim, how checkpoints
+// written before the option were built), on (the template must be mirror-symmetric, parts included) or auto (on when
+// it is).
+enum class MirrorHierarchy { off, on, automatic };
+MirrorHierarchy parse_mirror_hierarchy(const std::string& value);
 
 // The V_coarse x V_fine 0/1 matrix picking fine vertex kept[i] for coarse vertex i.
 SparseMatrixPtr selection_matrix(int64_t fine_vertices, const std::vector<int64_t>& kept);
@@ -63,6 +79,7 @@ SparseMatrixPtr chebyshev_laplacian(int64_t num_vertices, const std::vector<std:
 // fails its checks is rebuilt with a warning on stderr (also in cache_warning), never trusted.
 TemplateHierarchy build_template_hierarchy(const data::HeadTemplate& tmpl, const std::vector<int64_t>& full_factors,
                                            const std::vector<int64_t>& part_factors,
-                                           const std::filesystem::path& cache_file = {});
+                                           const std::filesystem::path& cache_file = {},
+                                           MirrorHierarchy mirror = MirrorHierarchy::off);
 
 }  // namespace hf::mesh_vae

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <utility>
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
@@ -70,7 +71,15 @@ class ModBoundaryQuadricT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     }
   }
 
+  // Mirrored decimation of a half mesh: which vertices lie on the midline (empty: none), and whether only they may go.
+  void set_midline(std::vector<char> midline) { midline_ = std::move(midline); }
+  void set_midline_only(bool only) { midline_only_ = only; }
+
   float collapse_priority(const CollapseInfo& ci) override {
+    if (!midline_.empty()) {
+      const bool m0 = midline_[static_cast<size_t>(ci.v0.idx())], m1 = midline_[static_cast<size_t>(ci.v1.idx())];
+      if ((m0 && !m1) || (midline_only_ && !m0)) return Base::ILLEGAL_COLLAPSE;  // the midline stays on x = 0
+    }
     OpenMesh::Geometry::Quadricd q = Base::mesh().property(quadrics_, ci.v0);
     q += Base::mesh().property(quadrics_, ci.v1);
     return static_cast<float>(std::max(0.0, q(ci.p1)));  // rounding must not make a legal collapse look illegal (< 0)
@@ -82,6 +91,8 @@ class ModBoundaryQuadricT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
  private:
   OpenMesh::VPropHandleT<OpenMesh::Geometry::Quadricd> quadrics_;
+  std::vector<char> midline_;
+  bool midline_only_ = false;
 };
 
 // Refuses what OpenMesh's add_face would refuse (or silently patch), with a message naming the face.
@@ -102,7 +113,60 @@ void check_faces(int64_t num_vertices, const std::vector<std::array<int32_t, 3>>
   }
 }
 
+// The OpenMesh mesh of positions and faces, with the status the decimater needs; errors name the face OpenMesh refuses.
+void build_mesh(DMesh& mesh, const std::vector<std::array<double, 3>>& positions,
+                const std::vector<std::array<int32_t, 3>>& faces, const std::string& what) {
+  std::vector<DMesh::VertexHandle> vh;
+  vh.reserve(positions.size());
+  for (const auto& p : positions) vh.push_back(mesh.add_vertex(DMesh::Point(p[0], p[1], p[2])));
+  for (size_t f = 0; f < faces.size(); ++f) {
+    const auto& t = faces[f];
+    const auto fh = mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
+    HF_CHECK(fh.is_valid(), what, ": OpenMesh cannot add face ", f, " (", t[0], ", ", t[1], ", ", t[2],
+             "): a non-manifold vertex");
+  }
+  // our own references: the decimater releases the status it requested when it is destroyed
+  mesh.request_vertex_status();
+  mesh.request_edge_status();
+  mesh.request_face_status();
+}
+
+// A face rotated to start at its smallest index (same orientation).
+std::array<int32_t, 3> canonical(std::array<int32_t, 3> t) {
+  std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  return t;
+}
+
+// A vertex's side: the midline (its own mirror), the half that is decimated (x below its mirror's) or the other.
+enum Side : char { kMid, kHalf, kOther };
+Side mirror_side(const std::vector<std::array<double, 3>>& positions, const std::vector<int32_t>& mirror, int64_t v) {
+  return mirror[v] == v ? kMid : positions[v][0] < positions[mirror[v]][0] ? kHalf : kOther;
+}
+
 }  // namespace
+
+std::string mirror_problem(const std::vector<std::array<double, 3>>& positions,
+                           const std::vector<std::array<int32_t, 3>>& faces, const std::vector<int32_t>& mirror) {
+  const int64_t nv = static_cast<int64_t>(positions.size());
+  if (static_cast<int64_t>(mirror.size()) != nv)
+    return detail::concat("the mirror map has ", mirror.size(), " entries for ", nv, " vertices");
+  for (int64_t v = 0; v < nv; ++v)
+    if (mirror[v] < 0 || mirror[v] >= nv || mirror[mirror[v]] != v)
+      return detail::concat("the mirror map sends vertex ", v, " to ", mirror[v], ", which is not mapped back to it");
+  std::set<std::array<int32_t, 3>> face_set;
+  for (const auto& t : faces) face_set.insert(canonical(t));
+  for (size_t f = 0; f < faces.size(); ++f) {
+    const auto& t = faces[f];
+    if (!face_set.count(canonical({mirror[t[0]], mirror[t[2]], mirror[t[1]]})))
+      return detail::concat("face ", f, " (", t[0], ", ", t[1], ", ", t[2], ") has no mirror image among the faces");
+    int n[3] = {0, 0, 0};
+    for (int32_t v : t) ++n[static_cast<int>(mirror_side(positions, mirror, v))];
+    if (n[kMid] == 3 || (n[kHalf] > 0 && n[kOther] > 0))
+      return detail::concat("face ", f, " (", t[0], ", ", t[1], ", ", t[2], ") ",
+                            n[kMid] == 3 ? "lies on the midline" : "crosses the midline", ", so the mesh has no two halves");
+  }
+  return "";
+}
 
 Decimation qslim_decimate(const std::vector<std::array<double, 3>>& positions,
                           const std::vector<std::array<int32_t, 3>>& faces, int64_t target_vertices,
@@ -113,21 +177,9 @@ Decimation qslim_decimate(const std::vector<std::array<double, 3>>& positions,
   check_faces(nv, faces, what);
 
   DMesh mesh;
-  std::vector<DMesh::VertexHandle> vh;
-  vh.reserve(positions.size());
-  for (const auto& p : positions) vh.push_back(mesh.add_vertex(DMesh::Point(p[0], p[1], p[2])));
-  for (size_t f = 0; f < faces.size(); ++f) {
-    const auto& t = faces[f];
-    const auto fh = mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
-    HF_CHECK(fh.is_valid(), what, ": OpenMesh cannot add face ", f, " (", t[0], ", ", t[1], ", ", t[2],
-             "): a non-manifold vertex");
-  }
+  build_mesh(mesh, positions, faces, what);
 
   Decimation out;
-  // our own references: the decimater releases the status it requested when it is destroyed
-  mesh.request_vertex_status();
-  mesh.request_edge_status();
-  mesh.request_face_status();
   if (target_vertices < nv) {
     OpenMesh::Decimater::DecimaterT<DMesh> decimater(mesh);
     ModBoundaryQuadricT<DMesh>::Handle quadric;
@@ -149,9 +201,85 @@ Decimation qslim_decimate(const std::vector<std::array<double, 3>>& positions,
     std::array<int32_t, 3> t{};
     int k = 0;
     for (auto v : mesh.fv_range(f)) t[k++] = coarse_index[v.idx()];
-    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());  // canonical start, same orientation
-    out.faces.push_back(t);
+    out.faces.push_back(canonical(t));
   }
+  return out;
+}
+
+Decimation qslim_decimate_mirrored(const std::vector<std::array<double, 3>>& positions,
+                                   const std::vector<std::array<int32_t, 3>>& faces,
+                                   const std::vector<int32_t>& mirror, int64_t target_vertices,
+                                   const std::string& what) {
+  const int64_t nv = static_cast<int64_t>(positions.size());
+  HF_CHECK(target_vertices >= 1 && target_vertices <= nv, what, ": cannot decimate ", nv, " vertices to ",
+           target_vertices);
+  check_faces(nv, faces, what);
+  const std::string problem = mirror_problem(positions, faces, mirror);
+  HF_CHECK(problem.empty(), what, ": ", problem);
+  // Sides: the midline (its own mirror), the half that is decimated (x below its mirror's) and the other.
+  std::vector<char> side(static_cast<size_t>(nv));
+  for (int64_t v = 0; v < nv; ++v) side[v] = mirror_side(positions, mirror, v);
+  std::vector<int32_t> half_index(static_cast<size_t>(nv), -1), full_index;
+  for (int64_t v = 0; v < nv; ++v)
+    if (side[v] != kOther) half_index[v] = static_cast<int32_t>(full_index.size()), full_index.push_back(static_cast<int32_t>(v));
+  std::vector<std::array<double, 3>> half_positions;
+  for (int32_t v : full_index) half_positions.push_back(positions[v]);
+  std::vector<std::array<int32_t, 3>> half_faces;
+  int64_t midline = 0;
+  for (int64_t v = 0; v < nv; ++v) midline += side[v] == kMid;
+  for (const auto& t : faces)
+    if (side[t[0]] != kOther && side[t[1]] != kOther && side[t[2]] != kOther)
+      half_faces.push_back({half_index[t[0]], half_index[t[1]], half_index[t[2]]});
+
+  DMesh mesh;
+  build_mesh(mesh, half_positions, half_faces, what + " (one half)");
+  // The count in all: a kept half vertex stands for two, a kept midline vertex for one.
+  auto total = [&] {
+    int64_t n = 0;
+    for (auto v : mesh.vertices())
+      if (!mesh.status(v).deleted()) n += side[full_index[v.idx()]] == kMid ? 1 : 2;
+    return n;
+  };
+  if (target_vertices < nv) {
+    OpenMesh::Decimater::DecimaterT<DMesh> decimater(mesh);
+    ModBoundaryQuadricT<DMesh>::Handle quadric;
+    decimater.add(quadric);
+    std::vector<char> on_midline(full_index.size());
+    for (size_t i = 0; i < full_index.size(); ++i) on_midline[i] = side[full_index[i]] == kMid;
+    decimater.module(quadric).set_midline(std::move(on_midline));
+    HF_CHECK(decimater.initialize(), what, ": OpenMesh's decimater did not initialise");
+    // First to a half count that cannot overshoot (2 per half vertex, the midline at most as it was), then in steps
+    // that cannot either: n collapses remove n to 2n of the total; one last midline collapse for an odd remainder.
+    decimater.decimate_to(static_cast<size_t>((target_vertices + midline + 1) / 2));
+    for (int64_t n = total(); n > target_vertices; n = total()) {
+      const int64_t gap = n - target_vertices;
+      decimater.module(quadric).set_midline_only(gap == 1);
+      if (decimater.decimate(static_cast<size_t>(std::max<int64_t>(1, gap / 2))) == 0) break;
+    }
+  }
+  std::vector<int32_t> coarse_index(static_cast<size_t>(nv), -1);
+  for (auto v : mesh.vertices())
+    if (!mesh.status(v).deleted()) {
+      const int32_t w = full_index[v.idx()];
+      coarse_index[w] = 0;
+      coarse_index[mirror[w]] = 0;
+    }
+  Decimation out;
+  for (int64_t v = 0; v < nv; ++v)
+    if (coarse_index[v] == 0) coarse_index[v] = static_cast<int32_t>(out.kept.size()), out.kept.push_back(v);
+  const int64_t kept = static_cast<int64_t>(out.kept.size());
+  HF_CHECK(kept == target_vertices || kept == target_vertices + 1, what, ": mirrored decimation stopped at ", kept,
+           " of ", nv, " vertices, above the target of ", target_vertices,
+           " (no further symmetric edge collapse keeps the mesh manifold); use a smaller factor");
+  for (auto f : mesh.faces()) {
+    if (mesh.status(f).deleted()) continue;
+    std::array<int32_t, 3> t{};
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) t[k++] = full_index[v.idx()];
+    out.faces.push_back(canonical({coarse_index[t[0]], coarse_index[t[1]], coarse_index[t[2]]}));
+    out.faces.push_back(canonical({coarse_index[mirror[t[0]]], coarse_index[mirror[t[2]]], coarse_index[mirror[t[1]]]}));
+  }
+  check_faces(kept, out.faces, what + " (decimated and mirrored)");
   return out;
 }
 
