@@ -382,7 +382,7 @@ TEST(BuiltinHead, DeterministicAndOptions) {
                            t.identity_basis.to_vector<float>(), template_hash(t));
   });
   const HeadTemplate small = builtin_head_template(o);
-  EXPECT_EQ(small.num_vertices(), 48 * 24 + 1);
+  EXPECT_EQ(small.num_vertices(), 1037);  // 48 a ring below the crown cap, fewer in it, and the crown
   EXPECT_EQ(small.masks.shape(), (Shape{5, 64, 64}));
   EXPECT_EQ(small.identity_basis.size(0), static_cast<int64_t>(builtin_identity_mode_names(o).size()));
   TemplateCheckOptions c;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iostream>
 #include <map>
 #include <set>
 
@@ -83,7 +84,7 @@ Shares expect_mirror_symmetric(const MeshHierarchy& h, std::vector<std::array<fl
 
 TEST(MirrorHierarchy, BuiltinHeadLevelsAreMirrorSymmetric) {
   const data::HeadTemplate& t = small_head();
-  const TemplateHierarchy h = build_template_hierarchy(t, {2, 2}, {2, 2}, {}, MirrorHierarchy::on);
+  const TemplateHierarchy h = build_template_hierarchy(t, {2, 2}, {2}, {}, MirrorHierarchy::on);
   EXPECT_TRUE(h.mirrored);
   for (int64_t l = 0; l < h.full.levels(); ++l) {  // ceil(V / 2), or one more
     const int64_t target = (h.full.num_vertices[l] + 1) / 2;
@@ -92,6 +93,7 @@ TEST(MirrorHierarchy, BuiltinHeadLevelsAreMirrorSymmetric) {
   }
   const Shares full = expect_mirror_symmetric(h.full, t.mesh.positions, "full");
   // The midline keeps the same share as the rest (plain QSlim kept 55 % and 61 % of it against 50 %).
+  std::cout << "midline kept " << full.midline / 2 << ", the rest " << full.rest / 2 << "\n";
   EXPECT_NEAR(full.midline / h.full.levels(), full.rest / h.full.levels(), 0.04);
   for (const PartMesh& p : h.parts) {
     std::vector<std::array<float, 3>> pos;

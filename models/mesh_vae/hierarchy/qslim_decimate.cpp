@@ -56,6 +56,7 @@ class ModBoundaryQuadricT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     }
     for (auto h : m.halfedges()) {
       if (!m.is_boundary(h)) continue;
+      if (on_midline(m.from_vertex_handle(h)) && on_midline(m.to_vertex_handle(h))) continue;  // a cut, no boundary
       const auto face = m.face_handle(m.opposite_halfedge_handle(h));
       const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
       const OpenMesh::Vec3d pa = m.point(a), e = m.point(b) - pa;
@@ -71,17 +72,23 @@ class ModBoundaryQuadricT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     }
   }
 
-  // Mirrored decimation of a half mesh: which vertices lie on the midline (empty: none), and whether only they may go.
+  // Mirrored decimation of a half mesh: which vertices lie on the midline (empty: none), and which may go.
+  enum class Phase { any, midline_only, half_only };
   void set_midline(std::vector<char> midline) { midline_ = std::move(midline); }
-  void set_midline_only(bool only) { midline_only_ = only; }
+  void set_phase(Phase phase) { phase_ = phase; }
 
   float collapse_priority(const CollapseInfo& ci) override {
     if (!midline_.empty()) {
       const bool m0 = midline_[static_cast<size_t>(ci.v0.idx())], m1 = midline_[static_cast<size_t>(ci.v1.idx())];
-      if ((m0 && !m1) || (midline_only_ && !m0)) return Base::ILLEGAL_COLLAPSE;  // the midline stays on x = 0
+      if ((m0 && !m1) || (phase_ == Phase::midline_only && !m0) || (phase_ == Phase::half_only && m0))
+        return Base::ILLEGAL_COLLAPSE;  // the midline stays on x = 0
     }
+    // A midline vertex's quadric holds the planes of one half; its mirror half adds as much on the midline.
     OpenMesh::Geometry::Quadricd q = Base::mesh().property(quadrics_, ci.v0);
-    q += Base::mesh().property(quadrics_, ci.v1);
+    if (on_midline(ci.v0)) q *= 2.0;
+    OpenMesh::Geometry::Quadricd q1 = Base::mesh().property(quadrics_, ci.v1);
+    if (on_midline(ci.v1)) q1 *= 2.0;
+    q += q1;
     return static_cast<float>(std::max(0.0, q(ci.p1)));  // rounding must not make a legal collapse look illegal (< 0)
   }
 
@@ -90,9 +97,13 @@ class ModBoundaryQuadricT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   }
 
  private:
+  bool on_midline(typename MeshT::VertexHandle v) const {
+    return !midline_.empty() && midline_[static_cast<size_t>(v.idx())];
+  }
+
   OpenMesh::VPropHandleT<OpenMesh::Geometry::Quadricd> quadrics_;
   std::vector<char> midline_;
-  bool midline_only_ = false;
+  Phase phase_ = Phase::any;
 };
 
 // Refuses what OpenMesh's add_face would refuse (or silently patch), with a message naming the face.
@@ -232,31 +243,46 @@ Decimation qslim_decimate_mirrored(const std::vector<std::array<double, 3>>& pos
       half_faces.push_back({half_index[t[0]], half_index[t[1]], half_index[t[2]]});
 
   DMesh mesh;
-  build_mesh(mesh, half_positions, half_faces, what + " (one half)");
-  // The count in all: a kept half vertex stands for two, a kept midline vertex for one.
-  auto total = [&] {
+  auto alive = [&](bool midline_only) {  // (decimate_to would count the deleted vertices too)
     int64_t n = 0;
     for (auto v : mesh.vertices())
-      if (!mesh.status(v).deleted()) n += side[full_index[v.idx()]] == kMid ? 1 : 2;
+      n += !mesh.status(v).deleted() && (!midline_only || side[full_index[v.idx()]] == kMid);
     return n;
   };
-  if (target_vertices < nv) {
+  auto total = [&] { return 2 * alive(false) - alive(true); };  // a half vertex stands for two, a midline one for one
+  std::vector<char> on_midline(full_index.size());
+  for (size_t i = 0; i < full_index.size(); ++i) on_midline[i] = side[full_index[i]] == kMid;
+  using Phase = ModBoundaryQuadricT<DMesh>::Phase;
+  // `phased`: the midline first, to its share of the target: it can only shrink along itself, where every other line
+  // of vertices can also collapse across, so in one queue with the rest it keeps far more (73 % against 49 % on the
+  // built-in head). Then the rest of the half, 2 in all per half vertex. Without (or where that stops short, on a
+  // mesh of a few vertices): one queue, in steps that cannot overshoot (n collapses remove n to 2n in all).
+  auto decimate = [&](bool phased) {
+    mesh = DMesh();
+    build_mesh(mesh, half_positions, half_faces, what + " (one half)");
+    if (target_vertices >= nv) return;
     OpenMesh::Decimater::DecimaterT<DMesh> decimater(mesh);
     ModBoundaryQuadricT<DMesh>::Handle quadric;
     decimater.add(quadric);
-    std::vector<char> on_midline(full_index.size());
-    for (size_t i = 0; i < full_index.size(); ++i) on_midline[i] = side[full_index[i]] == kMid;
-    decimater.module(quadric).set_midline(std::move(on_midline));
+    decimater.module(quadric).set_midline(on_midline);
     HF_CHECK(decimater.initialize(), what, ": OpenMesh's decimater did not initialise");
-    // First to a half count that cannot overshoot (2 per half vertex, the midline at most as it was), then in steps
-    // that cannot either: n collapses remove n to 2n of the total; one last midline collapse for an odd remainder.
-    decimater.decimate_to(static_cast<size_t>((target_vertices + midline + 1) / 2));
-    for (int64_t n = total(); n > target_vertices; n = total()) {
-      const int64_t gap = n - target_vertices;
-      decimater.module(quadric).set_midline_only(gap == 1);
-      if (decimater.decimate(static_cast<size_t>(std::max<int64_t>(1, gap / 2))) == 0) break;
+    if (phased) {
+      const int64_t mid_target = std::min(midline, (midline * target_vertices + nv - 1) / nv);
+      decimater.module(quadric).set_phase(Phase::midline_only);
+      if (midline > mid_target) decimater.decimate(static_cast<size_t>(midline - mid_target));
+      const int64_t mid_kept = alive(true);
+      const int64_t half_target = mid_kept + std::max<int64_t>(0, target_vertices - mid_kept + 1) / 2;
+      decimater.module(quadric).set_phase(Phase::half_only);
+      if (alive(false) > half_target) decimater.decimate(static_cast<size_t>(alive(false) - half_target));
+      return;
     }
-  }
+    for (int64_t n = total(); n > target_vertices + 1; n = total())
+      if (decimater.decimate(static_cast<size_t>((n - target_vertices) / 2)) == 0) break;
+    decimater.module(quadric).set_phase(Phase::midline_only);  // an odd remainder
+    if (total() == target_vertices + 1) decimater.decimate(1);
+  };
+  decimate(true);
+  if (total() > target_vertices + 1) decimate(false);
   std::vector<int32_t> coarse_index(static_cast<size_t>(nv), -1);
   for (auto v : mesh.vertices())
     if (!mesh.status(v).deleted()) {
