@@ -4,7 +4,9 @@
 For every vertex of the head between the chin and the crown (template -6 < y < 10.5 cm) its bend (its unit normal,
 angle-weighted, minus the mean of its neighbours' normals) on a generated head is compared with the template's; the
 median length of that difference over the two centre columns (template x = 0, front and back) is divided by the median over the other
-columns. 1 means the centre line is as smooth as the rest; the data's own subjects give about 1.
+columns. 1 means the centre line is as smooth as the rest; the data's own subjects give about 1. Also the crown's:
+the same difference at the built-in head's crown vertex (its last), divided by the median over the other columns (a
+spike there gives far more than 1).
 Usage: experiments/midline_roughness.py TEMPLATE.obj HEAD.obj [HEAD.obj ...]   (stdlib only; prints one JSON line)
 """
 import json
@@ -62,7 +64,8 @@ def main(argv):
 
     nt = normals(template)
     region = [i for i, p in enumerate(template) if -6 < p[1] < 10.5]
-    ratios, centre_all, other_all = [], [], []
+    crown = len(template) - 1  # the built-in head's crown vertex
+    ratios, crown_ratios, centre_all, other_all = [], [], [], []
     for head in argv[2:]:
         pos, _ = load_obj(head)
         if len(pos) != len(template):
@@ -74,11 +77,14 @@ def main(argv):
             d = math.sqrt(sum((lg[k] - lt[k]) ** 2 for k in range(3)))
             (centre if abs(template[i][0]) < 1e-4 else other).append(d)
         ratios.append(statistics.median(centre) / statistics.median(other))
+        lt, lg = bend(nt, crown), bend(ng, crown)
+        crown_ratios.append(math.sqrt(sum((lg[k] - lt[k]) ** 2 for k in range(3))) / statistics.median(other))
         centre_all += centre
         other_all += other
     print(json.dumps({'heads': len(argv) - 2, 'centre_vertices': len(centre_all) // (len(argv) - 2),
                       'median_ratio': statistics.median(ratios), 'ratios': [round(r, 3) for r in ratios],
-                      'centre_median': statistics.median(centre_all), 'other_median': statistics.median(other_all)}))
+                      'centre_median': statistics.median(centre_all), 'other_median': statistics.median(other_all),
+                      'crown_ratio': statistics.median(crown_ratios), 'crown_neighbours': len(neighbours[crown])}))
 
 
 if __name__ == '__main__':
