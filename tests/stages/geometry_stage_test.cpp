@@ -185,7 +185,7 @@ TEST_F(GeometryStageTest, TrainVerbRunsTheStage) {
 }
 
 // Not a check: the small config's seconds per step on a 96 x 44 grid (4224 vertices, the built-in template's size
-// is 4225), for docs/geometry.md. Run with --gtest_also_run_disabled_tests.
+// was 4225 before its crown cap), for docs/geometry.md. Run with --gtest_also_run_disabled_tests.
 TEST_F(GeometryStageTest, DISABLED_SmallConfigStepTime) {
   const fs::path big = dir_ / "big.h5";
   test::write_grid_dataset(big, 96, 44, 40, 11);
