@@ -1,11 +1,10 @@
 // The mirror-symmetric mesh hierarchy (issue 18, "the soft ridge along the midline of F's heads"): on the built-in
 // head every level's kept vertices and faces are mirror-closed, up-sampling commutes with the mirror, and the midline
-// keeps the same share of its vertices as the rest; plain QSlim stays as it was, an asymmetric template is refused
+// keeps no less of its vertices than the rest; plain QSlim stays as it was, an asymmetric template is refused
 // (on) or decimated plainly (auto), and the cache tells the two apart.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <iostream>
 #include <map>
 #include <set>
 
@@ -92,9 +91,9 @@ TEST(MirrorHierarchy, BuiltinHeadLevelsAreMirrorSymmetric) {
     EXPECT_LE(h.full.num_vertices[l + 1], target + 1);
   }
   const Shares full = expect_mirror_symmetric(h.full, t.mesh.positions, "full");
-  // The midline keeps the same share as the rest (plain QSlim kept 55 % and 61 % of it against 50 %).
-  std::cout << "midline kept " << full.midline / 2 << ", the rest " << full.rest / 2 << "\n";
-  EXPECT_NEAR(full.midline / h.full.levels(), full.rest / h.full.levels(), 0.04);
+  // The midline is decimated as QSlim chooses, keeping no less than the rest (its profile bends most): thinning it to
+  // the rest's share made F's centre line rougher (docs/results.md).
+  EXPECT_GE(full.midline / h.full.levels(), full.rest / h.full.levels() - 0.02);
   for (const PartMesh& p : h.parts) {
     std::vector<std::array<float, 3>> pos;
     for (int64_t v : p.vertices) pos.push_back(t.mesh.positions[static_cast<size_t>(v)]);

@@ -72,16 +72,14 @@ class ModBoundaryQuadricT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     }
   }
 
-  // Mirrored decimation of a half mesh: which vertices lie on the midline (empty: none), and which may go.
-  enum class Phase { any, midline_only, half_only };
+  // Mirrored decimation of a half mesh: which vertices lie on the midline (empty: none), and whether only they may go.
   void set_midline(std::vector<char> midline) { midline_ = std::move(midline); }
-  void set_phase(Phase phase) { phase_ = phase; }
+  void set_midline_only(bool only) { midline_only_ = only; }
 
   float collapse_priority(const CollapseInfo& ci) override {
     if (!midline_.empty()) {
       const bool m0 = midline_[static_cast<size_t>(ci.v0.idx())], m1 = midline_[static_cast<size_t>(ci.v1.idx())];
-      if ((m0 && !m1) || (phase_ == Phase::midline_only && !m0) || (phase_ == Phase::half_only && m0))
-        return Base::ILLEGAL_COLLAPSE;  // the midline stays on x = 0
+      if ((m0 && !m1) || (midline_only_ && !m0)) return Base::ILLEGAL_COLLAPSE;  // the midline stays on x = 0
     }
     // A midline vertex's quadric holds the planes of one half; its mirror half adds as much on the midline.
     OpenMesh::Geometry::Quadricd q = Base::mesh().property(quadrics_, ci.v0);
@@ -103,7 +101,7 @@ class ModBoundaryQuadricT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
   OpenMesh::VPropHandleT<OpenMesh::Geometry::Quadricd> quadrics_;
   std::vector<char> midline_;
-  Phase phase_ = Phase::any;
+  bool midline_only_ = false;
 };
 
 // Refuses what OpenMesh's add_face would refuse (or silently patch), with a message naming the face.
@@ -252,37 +250,21 @@ Decimation qslim_decimate_mirrored(const std::vector<std::array<double, 3>>& pos
   auto total = [&] { return 2 * alive(false) - alive(true); };  // a half vertex stands for two, a midline one for one
   std::vector<char> on_midline(full_index.size());
   for (size_t i = 0; i < full_index.size(); ++i) on_midline[i] = side[full_index[i]] == kMid;
-  using Phase = ModBoundaryQuadricT<DMesh>::Phase;
-  // `phased`: the midline first, to its share of the target: it can only shrink along itself, where every other line
-  // of vertices can also collapse across, so in one queue with the rest it keeps far more (73 % against 49 % on the
-  // built-in head). Then the rest of the half, 2 in all per half vertex. Without (or where that stops short, on a
-  // mesh of a few vertices): one queue, in steps that cannot overshoot (n collapses remove n to 2n in all).
-  auto decimate = [&](bool phased) {
-    mesh = DMesh();
-    build_mesh(mesh, half_positions, half_faces, what + " (one half)");
-    if (target_vertices >= nv) return;
+  // One queue for the midline and the half, in steps that cannot overshoot (n collapses remove n to 2n in all); a
+  // midline collapse for an odd remainder. (Decimating the midline first to the rest's share, 50.6 % of it kept
+  // against 50 % on the built-in head instead of QSlim's 60 %, made F's centre line rougher: docs/results.md.)
+  build_mesh(mesh, half_positions, half_faces, what + " (one half)");
+  if (target_vertices < nv) {
     OpenMesh::Decimater::DecimaterT<DMesh> decimater(mesh);
     ModBoundaryQuadricT<DMesh>::Handle quadric;
     decimater.add(quadric);
     decimater.module(quadric).set_midline(on_midline);
     HF_CHECK(decimater.initialize(), what, ": OpenMesh's decimater did not initialise");
-    if (phased) {
-      const int64_t mid_target = std::min(midline, (midline * target_vertices + nv - 1) / nv);
-      decimater.module(quadric).set_phase(Phase::midline_only);
-      if (midline > mid_target) decimater.decimate(static_cast<size_t>(midline - mid_target));
-      const int64_t mid_kept = alive(true);
-      const int64_t half_target = mid_kept + std::max<int64_t>(0, target_vertices - mid_kept + 1) / 2;
-      decimater.module(quadric).set_phase(Phase::half_only);
-      if (alive(false) > half_target) decimater.decimate(static_cast<size_t>(alive(false) - half_target));
-      return;
-    }
     for (int64_t n = total(); n > target_vertices + 1; n = total())
       if (decimater.decimate(static_cast<size_t>((n - target_vertices) / 2)) == 0) break;
-    decimater.module(quadric).set_phase(Phase::midline_only);  // an odd remainder
+    decimater.module(quadric).set_midline_only(true);
     if (total() == target_vertices + 1) decimater.decimate(1);
-  };
-  decimate(true);
-  if (total() > target_vertices + 1) decimate(false);
+  }
   std::vector<int32_t> coarse_index(static_cast<size_t>(nv), -1);
   for (auto v : mesh.vertices())
     if (!mesh.status(v).deleted()) {

@@ -29,9 +29,9 @@ std::string mirror_problem(const std::vector<std::array<double, 3>>& positions,
 
 // Mirror-symmetric QSlim (issue 18): `mirror[v]` is v's mirror image in x (mirror[mirror[v]] == v, v itself on the
 // midline). Decimates one half (x below the mirror's, cut open along the midline, a midline vertex's quadric counting
-// both halves' planes) and mirrors the result onto the other, so the kept vertices and the faces are mirror-closed:
-// first the midline alone, along itself, to its share target / V of its vertices, then the rest of the half. Keeps
-// `target_vertices`, or one more for an odd remainder (a mesh without a midline keeps an even count).
+// both halves' planes; a midline vertex only collapses along the midline) and mirrors the result onto the other, so
+// the kept vertices and the faces are mirror-closed. Keeps `target_vertices`, or one more for an odd remainder (a
+// mesh without a midline keeps an even count).
 // Errors (naming `what`), besides qslim_decimate's: any mirror_problem.
 Decimation qslim_decimate_mirrored(const std::vector<std::array<double, 3>>& positions,
                                    const std::vector<std::array<int32_t, 3>>& faces,
