@@ -4,6 +4,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -76,34 +77,45 @@ HsvFit fit_hsv_offset(const Tensor& C, const Tensor& skin, const data::Lab& targ
   for (int64_t i = 0; i < P; ++i)
     if (m[static_cast<size_t>(i)] != 0) texels.hsv.push_back(data::rgb_to_hsv({in[i], in[P + i], in[2 * P + i]}));
   HF_CHECK(!texels.hsv.empty(), "fit_hsv_offset: the skin mask selects no texel");
-  double o[3] = {0, 0, 0};
-  ceres::Problem problem;
-  problem.AddResidualBlock(new ceres::NumericDiffCostFunction<MeanSkinColourCost, ceres::CENTRAL, 3, 3>(
-                               new MeanSkinColourCost{&texels, target}),
-                           nullptr, o);
-  // Hue wraps, so its offset needs no more than half a turn either way; S and V cannot move past a full range.
-  problem.SetParameterLowerBound(o, 0, -0.5);
-  problem.SetParameterUpperBound(o, 0, 0.5);
-  for (int k = 1; k < 3; ++k) {
-    problem.SetParameterLowerBound(o, k, -1.0);
-    problem.SetParameterUpperBound(o, k, 1.0);
-  }
-  ceres::Solver::Options opt;
-  opt.linear_solver_type = ceres::DENSE_QR;
-  opt.max_num_iterations = 100;
-  opt.function_tolerance = 1e-12;
-  opt.parameter_tolerance = 1e-10;
-  opt.gradient_tolerance = 1e-12;
-  opt.num_threads = 1;
-  opt.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(opt, &problem, &summary);
+  auto residual_of = [&](const double* o) {
+    const data::Lab lab = mean_lab(texels, o);
+    return std::sqrt((lab[0] - target[0]) * (lab[0] - target[0]) + (lab[1] - target[1]) * (lab[1] - target[1]) +
+                     (lab[2] - target[2]) * (lab[2] - target[2]));
+  };
+  // Hue wraps and S, V clamp, so the cost has kinks: a few hue starts (the spec's coarse search), and never an
+  // answer worse than no offset at all.
   HsvFit fit;
-  fit.offset = {o[0], o[1], o[2]};
-  const data::Lab lab = mean_lab(texels, o);
-  fit.residual_lab = std::sqrt((lab[0] - target[0]) * (lab[0] - target[0]) + (lab[1] - target[1]) * (lab[1] - target[1]) +
-                               (lab[2] - target[2]) * (lab[2] - target[2]));
-  fit.iterations = static_cast<int>(summary.iterations.size());
+  fit.residual_lab = fit.start_residual_lab = residual_of(std::array<double, 3>{0, 0, 0}.data());
+  for (double h0 : {0.0, -0.1, 0.1}) {
+    double o[3] = {h0, 0, 0};
+    ceres::Problem problem;
+    problem.AddResidualBlock(new ceres::NumericDiffCostFunction<MeanSkinColourCost, ceres::CENTRAL, 3, 3>(
+                                 new MeanSkinColourCost{&texels, target}),
+                             nullptr, o);
+    // Hue wraps, so its offset needs no more than half a turn either way; S and V cannot move past a full range.
+    problem.SetParameterLowerBound(o, 0, -0.5);
+    problem.SetParameterUpperBound(o, 0, 0.5);
+    for (int k = 1; k < 3; ++k) {
+      problem.SetParameterLowerBound(o, k, -1.0);
+      problem.SetParameterUpperBound(o, k, 1.0);
+    }
+    ceres::Solver::Options opt;
+    opt.linear_solver_type = ceres::DENSE_QR;
+    opt.max_num_iterations = 100;
+    opt.function_tolerance = 1e-12;
+    opt.parameter_tolerance = 1e-10;
+    opt.gradient_tolerance = 1e-12;
+    opt.num_threads = 1;
+    opt.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(opt, &problem, &summary);
+    const double r = residual_of(o);
+    fit.iterations += static_cast<int>(summary.iterations.size());
+    if (r < fit.residual_lab) {
+      fit.residual_lab = r;
+      fit.offset = {o[0], o[1], o[2]};
+    }
+  }
   return fit;
 }
 

@@ -17,11 +17,12 @@ Tensor apply_hsv_offset(const Tensor& C_srgb, const HsvOffset& offset);
 struct HsvFit {
   HsvOffset offset;
   double residual_lab = 0;  // |mean skin Lab(C_hsv) - target| after the fit (ΔE*ab)
+  double start_residual_lab = 0;  // the same with no offset: how far C_src's skin is from the target
   int iterations = 0;
 };
 
 // The offset taking C_src's mean Lab over `skin` (uint8 [H, W], nonzero inside) to `target` (Ceres, trust region
-// from zero offsets, central differences). hf::Error when the mask selects no texel.
+// from hue offsets 0 and +-0.1, central differences; the best of those and of no offset). hf::Error when the mask selects no texel.
 HsvFit fit_hsv_offset(const Tensor& C_src_srgb, const Tensor& skin, const data::Lab& target);
 
 }  // namespace hf::eval

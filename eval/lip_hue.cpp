@@ -24,10 +24,6 @@ std::vector<double> hue_of(const Tensor& C) {
   return std::vector<double>(v.begin(), v.begin() + C.size(1) * C.size(2));
 }
 
-double lab_distance(const data::Lab& a, const data::Lab& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-}
-
 void summarise(LipHueSide& s) {
   const double n = static_cast<double>(s.errors.size());
   s.mean = std::accumulate(s.errors.begin(), s.errors.end(), 0.0) / n;
@@ -94,8 +90,9 @@ LipHueResult run_lip_hue(const pipeline::HeadPipeline& pipe, const std::filesyst
         *G.G, Tensor::from_vector<float>(z_t, {1, G.options.z_dim}),
         Tensor::from_vector<float>(z_g, {1, F.latent_dim()}), 1.0);
     const Tensor M = contiguous(select(tm.melanin_map, 0, 0)), H = contiguous(select(tm.detail_map, 0, 0));
-    const Tensor C_src = pipe.reflectance_map(pipe.color_map(M, o.alpha_src), H).contiguous_copy();
-    const Tensor C_tgt = pipe.reflectance_map(pipe.color_map(M, o.alpha_tgt), H).contiguous_copy();
+    // In [0, 1] as a head folder stores C: HSV (and the fit's start) sees the same colours as the comparison.
+    const Tensor C_src = clamp(pipe.reflectance_map(pipe.color_map(M, o.alpha_src), H), 0.0, 1.0).contiguous_copy();
+    const Tensor C_tgt = clamp(pipe.reflectance_map(pipe.color_map(M, o.alpha_tgt), H), 0.0, 1.0).contiguous_copy();
     if (i == 0) {  // the dataset at C's resolution
       out.res = C_src.size(1);
       maps = data::read_map_data(file, out.res, {"C"});
@@ -115,8 +112,8 @@ LipHueResult run_lip_hue(const pipeline::HeadPipeline& pipe, const std::filesyst
       out.training_subjects = static_cast<int64_t>(train_C.size());
     }
     const data::Lab target = data::mean_lab_of_map(C_tgt, skin);
-    moved += lab_distance(data::mean_lab_of_map(C_src, skin), target);
     const HsvFit fit = fit_hsv_offset(C_src, skin, target);
+    moved += fit.start_residual_lab;  // measured as the fit measures its residual
     residual += fit.residual_lab;
     const Tensor C_hsv = apply_hsv_offset(C_src, fit.offset);
     auto compare = [&](const Tensor& C, LipHueSide& side) {

@@ -11,12 +11,17 @@ if(HEADFORGE_TEST_SUBSET)
        ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/autograd/*_test.cpp
        ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/train/*_test.cpp
        ${CMAKE_CURRENT_SOURCE_DIR}/optim/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/nn/*_test.cpp)
-  list(REMOVE_ITEM HF_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/io/config_test.cpp)
+  # config_test and stage_registry_test need the registered stages (hf_stages), which the subset does not build.
+  list(REMOVE_ITEM HF_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/io/config_test.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/train/stage_registry_test.cpp)
   foreach(_t ops/elementwise ops/reduce ops/matmul ops/shape ops/conv datasets/scan_set)
     list(APPEND HF_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${_t}_test.cpp)
   endforeach()
 endif()
 file(GLOB HF_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+if(HEADFORGE_TEST_SUBSET)
+  list(REMOVE_ITEM HF_TEST_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support/quick_pipeline.cpp)  # trains a pipeline
+endif()
 add_executable(headforge-tests ${HF_TEST_SOURCES} ${HF_TEST_SUPPORT})
 if(HEADFORGE_TEST_SUBSET)
   target_link_libraries(headforge-tests PRIVATE hf_datasets hf_framework GTest::gtest GTest::gtest_main)

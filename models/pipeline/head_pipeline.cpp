@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "datasets/prepare/frankot_chellappa.h"
 #include "framework/core/error.h"
@@ -209,8 +210,19 @@ DerivedMaps HeadPipeline::derive_edit(const DerivedMaps& before, const Tensor& c
   out.specular_S = clamp(before.specular_S + change("S", specular_map(c0), specular_map(c1)), 0.0, 1.0);
   out.displacement = before.displacement + change("displacement", displacement_map(c0), displacement_map(c1));
   // N changes by the difference of the normals too, renormalised: a scan's own N keeps what the edit did not touch.
-  const Tensor n = before.normal_N + (normal_map(out.displacement) - normal_map(before.displacement));
-  out.normal_N = n / sqrt(clamp(sum(n * n, {0}, true), 1e-12, 1e30));
+  // Texels the edit does not reach keep the head's N bit for bit; the others move by the normals' difference.
+  const std::vector<float> d = (normal_map(out.displacement) - normal_map(before.displacement)).contiguous_copy()
+                                   .to_vector<float>();
+  std::vector<float> n = to_dtype(before.normal_N, DType::f32).contiguous_copy().to_vector<float>();
+  const size_t P = n.size() / 3;
+  for (size_t p = 0; p < P; ++p) {
+    if (d[p] == 0.f && d[P + p] == 0.f && d[2 * P + p] == 0.f) continue;
+    float v[3], len = 0.f;
+    for (size_t c = 0; c < 3; ++c) len += (v[c] = n[c * P + p] + d[c * P + p]) * v[c];
+    len = std::sqrt(std::max(len, 1e-12f));
+    for (size_t c = 0; c < 3; ++c) n[c * P + p] = v[c] / len;
+  }
+  out.normal_N = Tensor::from_vector<float>(n, before.normal_N.shape());
   return out;
 }
 

@@ -10,13 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "datasets/prepare/prepare.h"
-#include "experiments/stages/pipeline_run.h"
 #include "tests/support/cli_run.h"
 #include "tests/support/expect_has.h"
+#include "tests/support/quick_pipeline.h"
 #include "tests/support/source_root.h"
 #include "tests/support/temp_dir.h"
-#include "tests/support/tiny_scan_set.h"
 
 namespace hf::stages {
 namespace {
@@ -36,25 +34,7 @@ class ExperimentTest : public test::TempDirTest {
   static void SetUpTestSuite() {
     suite_ = fs::temp_directory_path() / ("hf-experiment-" + std::to_string(::getpid()));
     fs::remove_all(suite_);
-    test::TinyScanSetOptions so;
-    so.grid = 24;
-    so.subjects = 8;
-    so.with_M = so.with_displacement = so.with_alpha = true;
-    test::write_tiny_scan_set(suite_ / "scans", so);
-    data::PrepareOptions po;
-    po.resolutions = {32};
-    data::prepare_dataset(suite_ / "scans", suite_ / "data.h5", po);
-    std::vector<std::string> o{"data=" + (suite_ / "data.h5").string(), "res=32", "train.epochs=0", "train.steps=2",
-                               "train.checkpoint_every=0", "geometry.model.cheb_k=2", "geometry.train.batch=4",
-                               "geometry.model.full_factors=[4]", "geometry.model.part_factors=[2]",
-                               "geometry.model.encoder_channels=[4]", "geometry.model.decoder_channels=[4]",
-                               "texture.model.z_dim=4", "texture.model.w_dim=8", "texture.model.mapping_layers=1",
-                               "texture.model.d_mapping_layers=1", "texture.model.channel_base=64",
-                               "texture.model.channel_max=8", "texture.train.batch=4", "model.depth=4", "model.ngf=4",
-                               "discriminator.n_layers=2", "discriminator.ndf=4", "displacement.patch=16"};
-    ASSERT_EQ(run_pipeline(kRoot / "configs/small/pipeline.yaml", o,
-                           {.out = suite_ / "pipe", .resume = "", .init = "", .log_level = "warn", .quiet = true}),
-              PipelineOutcome::finished);
+    ASSERT_NO_THROW(test::make_quick_pipeline(suite_));
   }
   static void TearDownTestSuite() {
     std::error_code ec;
