@@ -66,7 +66,10 @@ BootstrapInterval bootstrap_std(const std::vector<double>& values, int64_t sampl
                    [&](const auto& d) {
                      const double m = mean_of(values, d[0]);
                      double s = 0.0;
-                     for (int64_t i : d[0]) s += (values[static_cast<size_t>(i)] - m) * (values[static_cast<size_t>(i)] - m);
+                     for (int64_t i : d[0]) {
+                       const double e = values[static_cast<size_t>(i)] - m;
+                       s += e * e;
+                     }
                      return std::sqrt(s / static_cast<double>(d[0].size()));
                    },
                    samples, seed, level);

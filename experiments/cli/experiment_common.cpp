@@ -119,7 +119,8 @@ fs::path TableRun::stage_checkpoint(const std::string& key, const std::string& c
   say("training " + key + " (" + config.string() + ") into " + dir.string());
   stages::RunFlags flags{.out = dir, .resume = "", .init = "", .log_level = "warn", .quiet = quiet_};
   if (!train::RunDir(dir).list_checkpoints().empty()) flags.resume = "auto";  // continue an interrupted run
-  const auto trainer = train::StageRegistry::global().at(cfg.type_of("")).create(cfg, stages::stage_trainer_options(cfg, flags));
+  const auto trainer =
+      train::StageRegistry::global().at(cfg.type_of("")).create(cfg, stages::stage_trainer_options(cfg, flags));
   HF_CHECK(trainer->run() != train::RunOutcome::interrupted, "experiment ", table_, ": the training of ", key,
            " was interrupted; run the experiment again to continue it");
   const auto checkpoints = train::RunDir(dir).list_checkpoints();

@@ -147,9 +147,9 @@ void run_table1(TableRun& run) {
   }
 
   const fs::path weights = run.config_path("fid.weights");
-  const inception::LoadedInception net = weights.empty()
-                                             ? inception::random_fid_inception(static_cast<uint64_t>(cfg.get_int("fid.seed")))
-                                             : inception::load_fid_inception(weights);
+  const uint64_t fid_seed = static_cast<uint64_t>(cfg.get_int("fid.seed"));
+  const inception::LoadedInception net =
+      weights.empty() ? inception::random_fid_inception(fid_seed) : inception::load_fid_inception(weights);
   if (!net.comparable)
     run.say("FID with random-inception features (fid.weights is empty): " + std::string(eval::kNotComparable));
   run.say("Inception features of " + std::to_string(real.size()) + " real renders");

@@ -38,7 +38,8 @@ class TableRun {
 
   // checkpoints.pipeline, or the small pipeline (train.pipeline_config) trained into OUT/pipeline.
   std::filesystem::path pipeline();
-  // checkpoints.<key>, or stage config `config_key` trained with `extra` overrides into OUT/<key>: its latest checkpoint.
+  // checkpoints.<key>, or stage config `config_key` trained with `extra` overrides into OUT/<key>: its latest
+  // checkpoint.
   std::filesystem::path stage_checkpoint(const std::string& key, const std::string& config_key,
                                          const std::vector<std::string>& extra);
   // `headforge generate ARGS --count heads --seed seed --out DIR` (in process); DIR is made anew.

@@ -25,7 +25,8 @@ std::vector<std::string> quick_pipeline_overrides(const std::filesystem::path& d
           // a depth-2 G_C: local even untrained, so an edit's reach stays within its receptive field
           "reflectance.model.depth=2",
           // SR (x4, trained 8^2 -> 32^2, run 32^2 -> 128^2): one narrow block each
-          "superres_colour.model.num_block=1", "superres_colour.model.num_feat=8", "superres_colour.model.num_grow_ch=4",
+          "superres_colour.model.num_block=1", "superres_colour.model.num_feat=8",
+          "superres_colour.model.num_grow_ch=4",
           "superres_data.model.num_block=1", "superres_data.model.num_feat=8", "superres_data.model.num_grow_ch=4"};
 }
 
