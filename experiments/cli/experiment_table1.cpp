@@ -71,10 +71,9 @@ std::vector<fs::path> render_heads(const fs::path& heads, const std::vector<std:
 
 // The training scans as the renderer sees a head folder: the template's mesh at each subject's vertices, its C
 // (decoded to linear), S and N (stored (n + 1) / 2, as normal_N.png holds it).
-std::vector<fs::path> render_scans(const fs::path& data, int64_t res, int64_t limit,
+std::vector<fs::path> render_scans(const data::GeometryData& g, const fs::path& data, int64_t res, int64_t limit,
                                    const std::vector<std::string>& views, const render::HeadRenderOptions& base,
                                    const fs::path& dir) {
-  const data::GeometryData g = data::read_geometry_data(data);
   const data::MapData maps = data::read_map_data(data, res, {"C", "S", "N"});
   std::vector<int64_t> train = g.indices(0);
   if (limit > 0 && static_cast<int64_t>(train.size()) > limit) train.resize(static_cast<size_t>(limit));
@@ -99,10 +98,6 @@ std::vector<fs::path> render_scans(const fs::path& data, int64_t res, int64_t li
     }
   }
   return out;
-}
-
-Tensor rows(const Tensor& t, const std::vector<int64_t>& idx) {
-  return index_select(t, 0, Tensor::from_vector<int64_t>(idx, {static_cast<int64_t>(idx.size())})).contiguous_copy();
 }
 
 }  // namespace
@@ -137,8 +132,9 @@ void run_table1(TableRun& run) {
   std::error_code ec;
   fs::remove_all(renders, ec);
   run.say("rendering the training scans at " + std::to_string(pf.res_C) + "^2");
-  const std::vector<fs::path> real = render_scans(run.data(), pf.res_C, cfg.get_int("renders.real_subjects"), views,
-                                                  ro, renders / "real");
+  const data::GeometryData g = data::read_geometry_data(run.data());
+  const std::vector<fs::path> real = render_scans(g, run.data(), pf.res_C, cfg.get_int("renders.real_subjects"),
+                                                  views, ro, renders / "real");
   std::vector<std::vector<fs::path>> generated;
   for (const Method& m : methods) {
     const fs::path heads = run.generate_heads(m.key, m.generate);
@@ -175,7 +171,6 @@ void run_table1(TableRun& run) {
                          {"paper_fid", methods[k].paper}});
   }
   const bool order = fids[0].estimate <= fids[1].estimate && fids[1].estimate <= fids[2].estimate;
-  const data::GeometryData g = data::read_geometry_data(run.data());
   const std::string note = net.comparable ? "FID Inception weights " + weights.string()
                                           : std::string("random-inception features (seed ") +
                                                 std::to_string(cfg.get_int("fid.seed")) + "): " + eval::kNotComparable;

@@ -21,10 +21,6 @@ namespace {
 constexpr double kPaperGeometryDataData = 0.38, kPaperGeometryGeneratedData = 0.35;
 constexpr double kPaperMDataData = 0.43, kPaperMGeneratedData = 0.45;
 
-Tensor rows(const Tensor& t, const std::vector<int64_t>& idx) {
-  return index_select(t, 0, Tensor::from_vector<int64_t>(idx, {static_cast<int64_t>(idx.size())})).contiguous_copy();
-}
-
 // "near": the generated-data mean within a quarter of the data-data mean.
 bool near(double generated, double data) { return std::abs(generated - data) <= 0.25 * data; }
 
