@@ -16,6 +16,7 @@
 #include "eval/nearest_neighbour.h"
 #include "framework/core/error.h"
 #include "framework/io/hdf5/h5file.h"
+#include "framework/ops/index_rows.h"
 #include "framework/ops/ops.h"
 
 namespace hf::cli {
@@ -27,10 +28,6 @@ struct NnOptions {
   int64_t res = 0;
   bool json = false;
 };
-
-Tensor rows(const Tensor& t, const std::vector<int64_t>& idx) {
-  return index_select(t, 0, Tensor::from_vector<int64_t>(idx, {static_cast<int64_t>(idx.size())})).contiguous_copy();
-}
 
 void eval_nn(const NnOptions& o) {
   std::error_code ec;
@@ -47,7 +44,7 @@ void eval_nn(const NnOptions& o) {
   const std::vector<int64_t> train = g.indices(0);
   HF_CHECK(train.size() >= 2, "--data '", o.data, "': ", train.size(),
            " training subject(s); the data-data distance needs at least 2");
-  const Tensor V = rows(g.vertices, train), M = rows(maps.map("M"), train);
+  const Tensor V = index_rows(g.vertices, train), M = index_rows(maps.map("M"), train);
 
   nlohmann::ordered_json j = {{"metric", "nn"}, {"data", o.data}, {"synthetic", g.synthetic}, {"res", res},
                               {"training_subjects", train.size()}};

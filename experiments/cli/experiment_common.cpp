@@ -11,6 +11,7 @@
 #include "framework/core/error.h"
 #include "framework/io/config/training.h"
 #include "framework/io/image/image.h"
+#include "framework/ops/index_rows.h"
 #include "framework/ops/ops.h"
 #include "framework/train/run_dir.h"
 #include "framework/train/stage_registry.h"
@@ -147,10 +148,6 @@ void TableRun::write_outputs(const std::string& markdown, const nlohmann::ordere
   train::write_file_atomic(out_ / (table_ + ".md"), markdown);
   train::write_file_atomic(out_ / (table_ + ".json"), json.dump(2) + "\n");
   if (plot) io::write_image(out_ / (table_ + ".png"), *plot);
-}
-
-Tensor rows(const Tensor& t, const std::vector<int64_t>& idx) {
-  return index_select(t, 0, Tensor::from_vector<int64_t>(idx, {static_cast<int64_t>(idx.size())})).contiguous_copy();
 }
 
 std::string format_interval(const eval::BootstrapInterval& b, int digits) {

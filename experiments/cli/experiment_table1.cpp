@@ -13,9 +13,10 @@
 #include "experiments/cli/experiment_plot.h"
 #include "experiments/cli/experiment_tables.h"
 #include "framework/core/error.h"
+#include "framework/core/strings.h"
 #include "framework/io/checkpoint/checkpoint.h"
 #include "framework/io/image/image.h"
-#include "framework/core/strings.h"
+#include "framework/ops/index_rows.h"
 #include "framework/ops/ops.h"
 #include "models/pipeline/pipeline_file.h"
 #include "render/head_render.h"
@@ -159,8 +160,8 @@ void run_table1(TableRun& run) {
     fids.push_back(eval::bootstrap(
         {f.size(0), real_f.size(0)},
         [&](const std::vector<std::vector<int64_t>>& d) {
-          return eval::frechet_distance(eval::feature_statistics(rows(f, d[0])),
-                                        eval::feature_statistics(rows(real_f, d[1])))
+          return eval::frechet_distance(eval::feature_statistics(index_rows(f, d[0])),
+                                        eval::feature_statistics(index_rows(real_f, d[1])))
               .fid;
         },
         run.bootstrap_samples(), run.seed() + k));

@@ -11,6 +11,7 @@
 #include "eval/nearest_neighbour.h"
 #include "experiments/cli/experiment_plot.h"
 #include "experiments/cli/experiment_tables.h"
+#include "framework/ops/index_rows.h"
 #include "framework/ops/ops.h"
 #include "models/pipeline/pipeline_file.h"
 
@@ -38,7 +39,7 @@ void run_table2(TableRun& run) {
   const std::vector<int64_t> train = g.indices(0);
   HF_CHECK(train.size() >= 2, run.data().string(), ": ", train.size(),
            " training subject(s); the data-data distance needs at least 2");
-  const Tensor V = rows(g.vertices, train), M = rows(maps.map("M"), train);
+  const Tensor V = index_rows(g.vertices, train), M = index_rows(maps.map("M"), train);
   const eval::GeneratedHeads h = eval::read_generated_heads(heads, g.tmpl.num_vertices(), res);
 
   const int64_t B = run.bootstrap_samples();

@@ -55,9 +55,6 @@ class TableRun {
   bool quiet_ = false;
 };
 
-// t's rows `idx` (axis 0), a contiguous copy: the training split of a dataset tensor, a bootstrap draw.
-Tensor rows(const Tensor& t, const std::vector<int64_t>& idx);
-
 // "12.34 [11.20, 13.50]" (the estimate and its interval), `digits` after the point.
 std::string format_interval(const eval::BootstrapInterval& b, int digits);
 nlohmann::ordered_json interval_json(const eval::BootstrapInterval& b);

@@ -7,6 +7,7 @@
 #include "experiments/stages/epochs.h"
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
+#include "framework/ops/index_rows.h"
 #include "framework/ops/ops.h"
 #include "framework/optim/adam_config.h"
 #include "losses/gan.h"
@@ -16,10 +17,6 @@
 namespace hf::stages {
 
 namespace {
-
-Tensor index_rows(const Tensor& t, const std::vector<int64_t>& idx) {
-  return index_select(t, 0, Tensor::from_vector<int64_t>(idx, {static_cast<int64_t>(idx.size())}));
-}
 
 // The channels a critic judges (all of them: the image itself).
 Tensor view_of(const Tensor& img, const StyleGan2Critic& c) {

@@ -6,6 +6,7 @@
 #include "experiments/stages/epochs.h"
 #include "experiments/stages/texture_schema.h"
 #include "framework/core/error.h"
+#include "framework/ops/index_rows.h"
 #include "framework/ops/ops.h"
 #include "framework/optim/adam_config.h"
 #include "framework/train/stage_registry.h"
@@ -17,10 +18,6 @@ namespace {
 
 stylegan2::StyleGan2Options model_options(const Config& cfg) {
   return stylegan2::stylegan2_options().read(cfg.section("model"));
-}
-
-Tensor index_rows(const Tensor& t, const std::vector<int64_t>& idx) {
-  return index_select(t, 0, Tensor::from_vector<int64_t>(idx, {static_cast<int64_t>(idx.size())}));
 }
 
 }  // namespace

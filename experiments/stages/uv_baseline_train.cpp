@@ -7,6 +7,7 @@
 #include "experiments/stages/uv_baseline_schema.h"
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
+#include "framework/ops/index_rows.h"
 #include "framework/ops/ops.h"
 #include "framework/optim/adam_config.h"
 #include "framework/train/stage_registry.h"
@@ -19,10 +20,6 @@ stylegan2::StyleGan2Options model_options(const Config& cfg) {
   stylegan2::StyleGan2Options o = stylegan2::stylegan2_options().read(cfg.section("model"));
   o.conditioning = "none";
   return o;
-}
-
-Tensor index_rows(const Tensor& t, const std::vector<int64_t>& idx) {
-  return index_select(t, 0, Tensor::from_vector<int64_t>(idx, {static_cast<int64_t>(idx.size())}));
 }
 
 }  // namespace
@@ -88,7 +85,8 @@ const train::StageRegistrar kUvBaselineStage(
      .help = "the UV-space StyleGAN2 baseline (C and a UV position map in one pass; paper Table 1 \"Baseline\")",
      .keys = uv_baseline_schema,
      .register_components = register_components,
-     .create = UvBaselineTrainer::create});
+     .create = UvBaselineTrainer::create,
+     .untrained = nullptr});  // not a pipeline stage: --random-init never asks it
 
 }  // namespace
 

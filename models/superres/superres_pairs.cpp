@@ -10,16 +10,13 @@
 #include "framework/ops/arith.h"
 #include "framework/ops/concat.h"
 #include "framework/ops/index.h"
+#include "framework/ops/index_rows.h"
 #include "framework/ops/shape.h"
 #include "models/superres/degradation.h"
 
 namespace hf::superres {
 
 namespace {
-
-Tensor rows(const Tensor& t, const std::vector<int64_t>& idx) {
-  return index_select(t, 0, Tensor::from_vector<int64_t>(idx, {static_cast<int64_t>(idx.size())})).contiguous_copy();
-}
 
 void check_finite(const Tensor& t, const std::string& what) {
   const std::vector<float> v = t.contiguous_copy().to_vector<float>();
@@ -70,15 +67,15 @@ SuperresPairs read_superres_pairs(const std::filesystem::path& file, const std::
       double s = 1;
       if (m == "displacement") {
         s = 0;
-        for (float v : rows(all, train).to_vector<float>()) s = std::max(s, static_cast<double>(std::abs(v)));
+        for (float v : index_rows(all, train).to_vector<float>()) s = std::max(s, static_cast<double>(std::abs(v)));
         HF_CHECK(s > 0, "superres: ", path, " is zero on every training subject");
       }
       map_scale.push_back(s);
     }
-    const Tensor hi = rows(all, chosen) / map_scale[k];
+    const Tensor hi = index_rows(all, chosen) / map_scale[k];
     Tensor lo;
     if (lo_in_file) {
-      lo = rows(lo_data.map(m), chosen) / map_scale[k];
+      lo = index_rows(lo_data.map(m), chosen) / map_scale[k];
       check_finite(lo, file.string() + ": dataset '/maps/" + std::to_string(lo_res) + "/" + m + "'");
     } else {
       lo = degrade(hi, scale, blur);
