@@ -20,9 +20,10 @@
 #include "tests/support/cli_run.h"
 #include "tests/support/grid_head.h"
 #include "tests/support/op_check.h"
+#include "tests/support/resume_check.h"
+#include "tests/support/source_root.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/trainer_options.h"
-#include "tests/support/source_root.h"
 
 namespace hf::stages {
 namespace {
@@ -49,10 +50,6 @@ class GeometryStageTest : public test::TempDirTest {
 
   train::TrainerOptions options(const Config& cfg, const std::string& out) const {
     return test::trainer_options(cfg, "geometry", dir_ / out);
-  }
-
-  static std::string params_sha(const fs::path& ckpt) {
-    return io::tensors_sha256(io::load_checkpoint(ckpt).model.parameters);
   }
 
   fs::path data_;
@@ -85,20 +82,16 @@ TEST_F(GeometryStageTest, EpochsSetTheStepsAndTheSchedules) {
 
 TEST_F(GeometryStageTest, ResumeIsBitExact) {
   // Batch 8: two steps per epoch, so the run crosses epochs (the schedules) and the resume point is mid-run.
-  const Config straight_cfg = config({"train.steps=4", "train.batch=8", "train.checkpoint_every=0"});
-  auto straight = GeometryTrainer::create(straight_cfg, options(straight_cfg, "straight"));
-  straight->run();
-  const std::string expected = params_sha(straight->run_dir().checkpoint(4));
-
-  const Config half_cfg = config({"train.steps=2", "train.batch=8", "train.checkpoint_every=0"});
-  auto first = GeometryTrainer::create(half_cfg, options(half_cfg, "resumed"));
-  first->run();
-  EXPECT_NE(params_sha(first->run_dir().checkpoint(2)), expected);
-  auto o = options(straight_cfg, "resumed");
-  o.resume = "auto";
-  auto second = GeometryTrainer::create(straight_cfg, o);
-  EXPECT_EQ(second->run(), train::RunOutcome::finished);
-  EXPECT_EQ(params_sha(second->run_dir().checkpoint(4)), expected);
+  test::expect_resume_is_bit_exact(
+      [&](const Config& c, const std::string& name, const std::string& resume) {
+        auto o = options(c, name);
+        o.resume = resume;
+        auto t = GeometryTrainer::create(c, o);
+        EXPECT_EQ(t->run(), train::RunOutcome::finished);
+        return t->run_dir().checkpoint(c.get_int("train.steps"));
+      },
+      config({"train.steps=4", "train.batch=8", "train.checkpoint_every=0"}),
+      config({"train.steps=2", "train.batch=8", "train.checkpoint_every=0"}));
 }
 
 TEST_F(GeometryStageTest, TrainsAndReconstructsATrainingMesh) {

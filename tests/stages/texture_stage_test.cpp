@@ -20,6 +20,7 @@
 #include "tests/support/cli_run.h"
 #include "tests/support/grid_head.h"
 #include "tests/support/op_check.h"
+#include "tests/support/resume_check.h"
 #include "tests/support/source_root.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/trainer_options.h"
@@ -180,22 +181,15 @@ TEST_F(TextureStageTest, OverfitsEightMapsWithoutNaNAndWritesTheLayout) {
 }
 
 TEST_F(TextureStageTest, ResumeIsBitExact) {
-  const Config straight_cfg = config({"train.steps=4"});
-  auto straight = TextureTrainer::create(straight_cfg, options(straight_cfg, "straight"));
-  straight->run();
-  const io::Checkpoint expected = io::load_checkpoint(straight->run_dir().checkpoint(4));
-
-  const Config half_cfg = config({"train.steps=2"});
-  auto first = TextureTrainer::create(half_cfg, options(half_cfg, "resumed"));
-  first->run();
-  auto o = options(straight_cfg, "resumed");
-  o.resume = "auto";
-  auto second = TextureTrainer::create(straight_cfg, o);
-  EXPECT_EQ(second->run(), train::RunOutcome::finished);
-  const io::Checkpoint got = io::load_checkpoint(second->run_dir().checkpoint(4));
-  EXPECT_EQ(io::tensors_sha256(got.model.parameters), io::tensors_sha256(expected.model.parameters));
-  EXPECT_EQ(io::tensors_sha256(got.model.buffers), io::tensors_sha256(expected.model.buffers));
-  EXPECT_EQ(io::tensors_sha256(got.ema.parameters), io::tensors_sha256(expected.ema.parameters));
+  test::expect_resume_is_bit_exact(
+      [&](const Config& c, const std::string& name, const std::string& resume) {
+        auto o = options(c, name);
+        o.resume = resume;
+        auto t = TextureTrainer::create(c, o);
+        EXPECT_EQ(t->run(), train::RunOutcome::finished);
+        return t->run_dir().checkpoint(c.get_int("train.steps"));
+      },
+      config({"train.steps=4"}), config({"train.steps=2"}));
 }
 
 TEST_F(TextureStageTest, ConditioningNoneRemovesEveryZgInput) {

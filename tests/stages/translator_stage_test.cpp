@@ -21,6 +21,7 @@
 #include "framework/ops/ops.h"
 #include "models/pix2pix/translator_model.h"
 #include "tests/support/op_check.h"
+#include "tests/support/resume_check.h"
 #include "tests/support/source_root.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/tiny_scan_set.h"
@@ -136,19 +137,15 @@ TEST_F(TranslatorStageTest, EveryStageRunsAFewStepsAndWritesTheLayout) {
 
 TEST_F(TranslatorStageTest, ResumeIsBitExact) {
   // Batch 2 over 5 x 2 skin-tone examples: 5 steps an epoch; the resume point (step 2) is mid-epoch, dropout on.
-  const Config straight_cfg = config("skin_tone", {"train.steps=4"});
-  auto straight = trainer("skin_tone", straight_cfg, "straight");
-  straight->run();
-  const std::string expected = params_sha(straight->run_dir().checkpoint(4));
-  const Config half_cfg = config("skin_tone", {"train.steps=2"});
-  auto first = trainer("skin_tone", half_cfg, "resumed");
-  first->run();
-  EXPECT_NE(params_sha(first->run_dir().checkpoint(2)), expected);
-  auto o = options(straight_cfg, "resumed");
-  o.resume = "auto";
-  auto second = TranslatorTrainer::create("skin_tone", straight_cfg, o);
-  EXPECT_EQ(second->run(), train::RunOutcome::finished);
-  EXPECT_EQ(params_sha(second->run_dir().checkpoint(4)), expected);
+  test::expect_resume_is_bit_exact(
+      [&](const Config& c, const std::string& name, const std::string& resume) {
+        auto o = options(c, name);
+        o.resume = resume;
+        auto t = TranslatorTrainer::create("skin_tone", c, o);
+        EXPECT_EQ(t->run(), train::RunOutcome::finished);
+        return t->run_dir().checkpoint(c.get_int("train.steps"));
+      },
+      config("skin_tone", {"train.steps=4"}), config("skin_tone", {"train.steps=2"}));
   // The same for G_En's random crops.
   const Config d2 = config("displacement", {"train.steps=2"}), d1 = config("displacement", {"train.steps=1"});
   auto ds = trainer("displacement", d2, "d_straight");
