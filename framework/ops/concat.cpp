@@ -1,9 +1,25 @@
 #include "framework/ops/concat.h"
 
+#include <algorithm>
+#include <numeric>
+
 #include "framework/autograd/node.h"
+#include "framework/ops/kernels.h"
 #include "framework/ops/shape.h"
 
 namespace hf {
+
+namespace {
+
+// The dims of t from the largest stride to the smallest (ties in dim order): its memory order.
+std::vector<int64_t> memory_order(const Tensor& t) {
+  std::vector<int64_t> order(static_cast<size_t>(t.dim()));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return t.strides()[a] > t.strides()[b]; });
+  return order;
+}
+
+}  // namespace
 
 Tensor concat(const Tensors& xs, int64_t axis_in) {
   HF_CHECK(!xs.empty(), "concat: no tensors given");
@@ -25,7 +41,13 @@ Tensor concat(const Tensors& xs, int64_t axis_in) {
     sizes.push_back(t.shape()[axis]);
     out_shape[axis] += t.shape()[axis];
   }
-  Tensor y = Tensor::empty(out_shape, first.dtype());
+  // Inputs of one memory order give an output of that order (channels-last stays channels-last, so the next conv
+  // reads it without a reorder, as torch.cat keeps a shared memory format); mixed orders give row-major.
+  bool one_order = !first.is_contiguous();
+  const std::vector<int64_t> order = memory_order(first);
+  for (size_t i = 1; one_order && i < xs.size(); ++i) one_order = memory_order(xs[i]) == order;
+  Tensor y = one_order ? kernels::empty_like_order(first, out_shape, first.dtype())
+                       : Tensor::empty(out_shape, first.dtype());
   {
     GradModeGuard no_grad(false);
     int64_t off = 0;

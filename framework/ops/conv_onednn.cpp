@@ -201,7 +201,9 @@ std::vector<ReorderedWeight>& weight_cache() {
   static std::vector<ReorderedWeight> v;
   return v;
 }
-constexpr size_t kWeightCacheEntries = 64;
+// Entries: one per conv of the largest network run forward repeatedly (RRDBNet's 23 blocks hold 351 convs; with
+// 64 every tile of an upscale reordered every weight again, 17 % of its time).
+constexpr size_t kWeightCacheEntries = 1024;
 constexpr size_t kWeightCacheBytes = size_t{256} << 20;
 
 // The weight `w` in layout `want`, from the cache or reordered now; `hold` keeps the buffer alive.

@@ -34,6 +34,24 @@ TEST(Concat, Values) {
   EXPECT_EQ(i.to_vector<int64_t>(), (std::vector<int64_t>{1, 2, 3}));
 }
 
+TEST(Concat, KeepsTheInputsSharedMemoryOrder) {
+  // Channels-last [1, C, 2, 3] views (NHWC storage): the result is channels-last too, with the same values.
+  auto nhwc = [](int64_t c, double base) {
+    std::vector<double> v;
+    for (int64_t i = 0; i < 6 * c; ++i) v.push_back(base + static_cast<double>(i));
+    return permute(t64(v, {1, 2, 3, c}), {0, 3, 1, 2});
+  };
+  const Tensor a = nhwc(2, 0), b = nhwc(3, 100);
+  const Tensor c = concat({a, b}, 1);
+  EXPECT_EQ(c.shape(), (Shape{1, 5, 2, 3}));
+  EXPECT_EQ(c.strides(), (Shape{30, 1, 15, 5}));
+  EXPECT_EQ(vals(c), vals(concat({a.contiguous_copy(), b.contiguous_copy()}, 1)));
+  // Mixed orders: row-major.
+  const Tensor m = concat({a, b.contiguous_copy()}, 1);
+  EXPECT_TRUE(m.is_contiguous());
+  EXPECT_EQ(vals(m), vals(c));
+}
+
 TEST(Concat, Gradients) {
   test::expect_gradients("concat axis 1", [](const Tensors& in) {
     Tensor c = concat({in[0], in[1], in[2]}, 1);
