@@ -6,6 +6,7 @@
 
 #include "framework/autograd/grad_mode.h"
 #include "framework/autograd/node.h"
+#include "framework/ops/activation.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/shape.h"
 
@@ -91,16 +92,15 @@ Shape check_conv(const char* op, const Shape& x, const std::string& xd, const Sh
   return {x[0], w[0], ho, wo};
 }
 
-void check_bias(const char* op, const Tensor& y, const Tensor& bias) {
-  const int64_t c = y.size(1);
+// A bias for an output of `c` channels of `dtype` (`out` describes the output in messages).
+void check_bias(const char* op, int64_t c, DType dtype, const std::string& out, const Tensor& bias) {
   HF_CHECK(bias.dim() == 1 && bias.size(0) == c, op, ": bias must be [", c, "], got ", bias.describe());
-  HF_CHECK(bias.dtype() == y.dtype(), op, ": dtype mismatch between bias ", bias.describe(), " and output ",
-           y.describe());
+  HF_CHECK(bias.dtype() == dtype, op, ": dtype mismatch between bias ", bias.describe(), " and output ", out);
 }
 
 Tensor add_bias(const char* op, const Tensor& y, const Tensor& bias) {
   if (!bias.defined()) return y;
-  check_bias(op, y, bias);
+  check_bias(op, y.size(1), y.dtype(), y.describe(), bias);
   return y + reshape(bias, {1, y.size(1), 1, 1});
 }
 
@@ -159,14 +159,29 @@ Tensor conv2d_weight_grad(const Tensor& x, const Tensor& gy, const Shape& weight
 
 // --- conv2d, conv_transpose2d -----------------------------------------------------------------------
 
+namespace {
+
+// Inference (no graph): the bias and the activation in the kernel's own pass, one activation less alive.
+Tensor conv2d_inference(const Tensor& x, const Tensor& weight, const Tensor& bias, std::optional<double> leaky_slope,
+                        const Conv2dGeometry& g) {
+  const char* op = "conv2d";
+  check_dtypes(op, x, weight);
+  const Shape ys = check_conv(op, x.shape(), x.describe(), weight.shape(), weight.describe(), g);
+  if (bias.defined()) check_bias(op, ys[1], x.dtype(), shape_str(ys), bias);
+  return active_kernels(x.dtype()).forward_inference(x, weight, bias, leaky_slope, g);
+}
+
+}  // namespace
+
 Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g) {
-  if (!GradMode::enabled() && bias.defined()) {  // inference: the bias added in place, one activation less alive
-    Tensor y = conv2d_nobias(x, weight, g);
-    check_bias("conv2d", y, bias);
-    y.add_(reshape(bias, {1, y.size(1), 1, 1}));
-    return y;
-  }
+  if (!GradMode::enabled()) return conv2d_inference(x, weight, bias, std::nullopt, g);
   return add_bias("conv2d", conv2d_nobias(x, weight, g), bias);
+}
+
+Tensor conv2d_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g,
+                         double negative_slope) {
+  if (!GradMode::enabled()) return conv2d_inference(x, weight, bias, negative_slope, g);
+  return leaky_relu(conv2d(x, weight, bias, g), negative_slope);
 }
 
 Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g,

@@ -14,6 +14,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include <sys/mman.h>
@@ -265,7 +267,7 @@ std::map<std::vector<int64_t>, std::shared_ptr<const Entry>>& cache() {
   return m;
 }
 
-enum Kind { kFwd = 0, kBwdData = 1, kBwdWeights = 2 };
+enum Kind { kFwd = 0, kBwdData = 1, kBwdWeights = 2, kFwdInference = 3 };
 
 dnnl::convolution_forward::primitive_desc forward_pd(const Geo& geo) {
   const memory::desc src(geo.src(), dt::f32, tag::nhwc), dst(geo.dst(), dt::f32, tag::nhwc),
@@ -363,6 +365,41 @@ RowMat weight_matrix(const Tensor& w, const Geo& geo) {
         for (int64_t kx = 0; kx < geo.kw; ++kx)
           m((ky * geo.kw + kx) * geo.ci + c, o) = v[((o * geo.ci + c) * geo.kh + ky) * geo.kw + kx];
   return m;
+}
+
+// The inference primitive: bias and leaky ReLU (oneDNN's relu with a negative slope, as a post-op) in the
+// convolution's own pass over the output, instead of two more passes and a temporary.
+std::shared_ptr<const Entry> inference_entry(const Geo& geo, bool bias, std::optional<double> leaky_slope) {
+  std::vector<int64_t> key = geo.key(kFwdInference);
+  const float slope = leaky_slope ? static_cast<float>(*leaky_slope) : 0.0f;
+  int32_t slope_bits = 0;
+  std::memcpy(&slope_bits, &slope, sizeof slope);
+  key.insert(key.end(), {bias ? 1 : 0, leaky_slope ? 1 : 0, slope_bits});
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    auto it = cache().find(key);
+    if (it != cache().end()) return it->second;
+  }
+  const memory::desc src(geo.src(), dt::f32, tag::nhwc), dst(geo.dst(), dt::f32, tag::nhwc),
+      wei(geo.wei(), dt::f32, tag::any), bia(memory::dims{geo.co}, dt::f32, tag::a);
+  dnnl::primitive_attr attr = user_scratchpad();
+  if (leaky_slope) {
+    dnnl::post_ops po;
+    po.append_eltwise(1.0f, dnnl::algorithm::eltwise_relu, slope, 0.0f);
+    attr.set_post_ops(po);
+  }
+  auto e = std::make_shared<Entry>();
+  using Desc = dnnl::convolution_forward::desc;
+  const Desc d = bias ? Desc(dnnl::prop_kind::forward_inference, dnnl::algorithm::convolution_direct, src, wei, bia,
+                             dst, geo.strides(), geo.dilates(), geo.pad(), geo.pad())
+                      : Desc(dnnl::prop_kind::forward_inference, dnnl::algorithm::convolution_direct, src, wei, dst,
+                             geo.strides(), geo.dilates(), geo.pad(), geo.pad());
+  e->fwd_pd = dnnl::convolution_forward::primitive_desc(d, attr, cpu_engine());
+  e->prim = dnnl::convolution_forward(e->fwd_pd);
+  e->wei_desc = e->fwd_pd.weights_desc();
+  e->scratch = e->fwd_pd.scratchpad_desc();
+  std::lock_guard<std::mutex> lock(cache_mutex);
+  return cache().emplace(key, std::move(e)).first->second;
 }
 
 // A dense channels-last view of activation t: t itself or a (oneDNN-reordered) copy held in keep.
@@ -498,6 +535,38 @@ Tensor forward(const Tensor& x, const Tensor& w, const Conv2dGeometry& g) {
   });
 }
 
+Tensor forward_inference(const Tensor& x, const Tensor& w, const Tensor& bias, std::optional<double> leaky_slope,
+                         const Conv2dGeometry& g) {
+  if (x.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().forward_inference(x, w, bias, leaky_slope, g);
+  check_f32("conv2d", x, w);
+  const Geo geo = make_geo("conv2d", x.shape(), w.shape(), g);
+  if (small_cin(geo)) return conv_epilogue_inplace(forward(x, w, g), bias, leaky_slope);
+  HF_CHECK(!bias.defined() || (bias.dtype() == DType::f32 && bias.dim() == 1 && bias.size(0) == geo.co),
+           "conv2d: bias ", bias.describe(), " should be float32 [", geo.co, "]");
+  return guarded("conv2d", geo, [&] {
+    auto e = inference_entry(geo, bias.defined(), leaky_slope);
+    Tensor xk;
+    memory src = nhwc_memory(x, xk);
+    std::shared_ptr<char> wh;
+    memory wei = weight_as(w, geo, e->wei_desc, wh);
+    Tensor y = empty_nhwc({geo.n, geo.co, geo.ho, geo.wo});
+    memory dst(memory::desc(geo.dst(), dt::f32, tag::nhwc), cpu_engine(), y.data<float>());
+    std::unordered_map<int, memory> args{{DNNL_ARG_SRC, src},
+                                         {DNNL_ARG_WEIGHTS, wei},
+                                         {DNNL_ARG_DST, dst},
+                                         {DNNL_ARG_SCRATCHPAD, scratchpad(e->scratch)}};
+    Tensor bk;
+    if (bias.defined()) {
+      bk = bias.is_contiguous() ? bias : bias.contiguous_copy();
+      args.emplace(DNNL_ARG_BIAS, memory(memory::desc({geo.co}, dt::f32, tag::a), cpu_engine(),
+                                         bk.data<float>()));
+    }
+    e->prim.execute(cpu_stream(), args);
+    cpu_stream().wait();
+    return y;
+  });
+}
+
 Tensor backward_input(const Tensor& gy, const Tensor& w, const Shape& input_shape, const Conv2dGeometry& g) {
   if (gy.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().backward_input(gy, w, input_shape, g);
   check_f32("conv2d backward_input", gy, w);
@@ -555,7 +624,7 @@ Tensor backward_weight(const Tensor& x, const Tensor& gy, const Shape& weight_sh
 }  // namespace
 
 const ConvKernels& conv_onednn_kernels() {
-  static const ConvKernels k{forward, backward_input, backward_weight};
+  static const ConvKernels k{forward, forward_inference, backward_input, backward_weight};
   return k;
 }
 

@@ -218,7 +218,10 @@ DerivedMaps HeadPipeline::derive_edit(const DerivedMaps& before, const Tensor& c
   for (size_t p = 0; p < P; ++p) {
     if (d[p] == 0.f && d[P + p] == 0.f && d[2 * P + p] == 0.f) continue;
     float v[3], len = 0.f;
-    for (size_t c = 0; c < 3; ++c) len += (v[c] = n[c * P + p] + d[c * P + p]) * v[c];
+    for (size_t c = 0; c < 3; ++c) {
+      v[c] = n[c * P + p] + d[c * P + p];  // assigned first: reading v[c] in the same expression was unsequenced
+      len += v[c] * v[c];
+    }
     len = std::sqrt(std::max(len, 1e-12f));
     for (size_t c = 0; c < 3; ++c) n[c * P + p] = v[c] / len;
   }

@@ -249,6 +249,25 @@ TEST(Conv2d, Gradients) {
   }, {test::uniform64({2, 2, 5, 6}, 63), test::uniform64({2, 2, 2, 3}, 64)});
 }
 
+TEST(Conv2d, LeakyReluFusedAtInferenceEqualsTheComposition) {
+  // With a graph: the composition itself, so its gradients are those of conv2d and leaky_relu.
+  expect_gradients("conv2d_leaky_relu", [](const Tensors& in) {
+    return Tensors{conv2d_leaky_relu(in[0], in[1], in[2], conv_geometry(1, 1), 0.2)};
+  }, {test::uniform64({2, 3, 5, 5}, 70), test::uniform64({4, 3, 3, 3}, 71), test::uniform64({4}, 72)});
+  // Without: one fused kernel (oneDNN's post-op for float32), the same values as the composition.
+  for (int64_t cin : {3, 16}) {  // 3: the few-channel path
+    const Tensor x = to_dtype(test::uniform64({2, cin, 6, 7}, 73, -1, 1, false), DType::f32);
+    const Tensor w = to_dtype(test::uniform64({8, cin, 3, 3}, 74, -1, 1, false), DType::f32);
+    const Tensor b = to_dtype(test::uniform64({8}, 75, -1, 1, false), DType::f32);
+    const Tensor with_bias = conv2d(x, w, b, conv_geometry(1, 1));
+    const Tensor want = leaky_relu(with_bias, 0.2);
+    NoGradGuard ng;
+    expect_values(conv2d_leaky_relu(x, w, b, conv_geometry(1, 1), 0.2), want.to_double_vector(), 1e-5);
+    expect_values(conv2d(x, w, b, conv_geometry(1, 1)), with_bias.to_double_vector(), 1e-5);
+    expect_error([&] { conv2d_leaky_relu(x, w, Tensor::zeros({7}), conv_geometry(1, 1), 0.2); }, "bias must be [8]");
+  }
+}
+
 TEST(ConvTranspose2d, Gradients) {
   expect_gradients("conv_transpose2d", [](const Tensors& in) {
     return Tensors{conv_transpose2d(in[0], in[1], in[2], 2, 1, 1)};
