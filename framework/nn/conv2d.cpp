@@ -57,10 +57,10 @@ Tensor Conv2d::forward(const Tensor& x) const {
   return conv2d(x, w, cast(bias, x.dtype()), geometry_);
 }
 
-Tensor Conv2d::forward_leaky_relu(const Tensor& x, double negative_slope) const {
+Tensor Conv2d::forward(const Tensor& x, const ConvActivation& act) const {
   check_shape(x, {-1, in_channels, -1, -1}, describe());
   const Tensor w = cast(sn ? sn->normalise(weight, is_training()) : weight, x.dtype());
-  return conv2d_leaky_relu(x, w, cast(bias, x.dtype()), geometry_, negative_slope);
+  return conv2d(x, w, cast(bias, x.dtype()), geometry_, act);
 }
 
 }  // namespace hf

@@ -30,8 +30,8 @@ class Conv2d : public Module {
   // x [N, in, H, W] -> [N, out, Ho, Wo].
   Tensor forward(const Tensor& x) const;
   Tensor operator()(const Tensor& x) const { return forward(x); }
-  // leaky_relu(forward(x), negative_slope), fused into the convolution at inference.
-  Tensor forward_leaky_relu(const Tensor& x, double negative_slope) const;
+  // act(forward(x)), fused into the convolution at inference.
+  Tensor forward(const Tensor& x, const ConvActivation& act) const;
   // The weight the forward uses now (weight_orig / sigma under spectral norm, without updating u and v).
   Tensor effective_weight() const;
   std::string describe() const;  // "Conv2d(3 -> 64, k4 s2 p1, spectral)"

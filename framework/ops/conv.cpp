@@ -162,26 +162,34 @@ Tensor conv2d_weight_grad(const Tensor& x, const Tensor& gy, const Shape& weight
 namespace {
 
 // Inference (no graph): the bias and the activation in the kernel's own pass, one activation less alive.
-Tensor conv2d_inference(const Tensor& x, const Tensor& weight, const Tensor& bias, std::optional<double> leaky_slope,
+Tensor conv2d_inference(const Tensor& x, const Tensor& weight, const Tensor& bias, const ConvActivation& act,
                         const Conv2dGeometry& g) {
   const char* op = "conv2d";
   check_dtypes(op, x, weight);
   const Shape ys = check_conv(op, x.shape(), x.describe(), weight.shape(), weight.describe(), g);
   if (bias.defined()) check_bias(op, ys[1], x.dtype(), shape_str(ys), bias);
-  return active_kernels(x.dtype()).forward_inference(x, weight, bias, leaky_slope, g);
+  if (act.kind == ConvActivation::Kind::prelu)
+    HF_CHECK(act.slopes.defined() && act.slopes.dim() == 1 && (act.slopes.size(0) == 1 || act.slopes.size(0) == ys[1]) &&
+                 act.slopes.dtype() == x.dtype(),
+             op, ": prelu slopes must be [1] or [", ys[1], "] of the input's dtype, got ",
+             act.slopes.defined() ? act.slopes.describe() : std::string("none"));
+  return active_kernels(x.dtype()).forward_inference(x, weight, bias, act, g);
 }
 
 }  // namespace
 
 Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g) {
-  if (!GradMode::enabled()) return conv2d_inference(x, weight, bias, std::nullopt, g);
+  if (!GradMode::enabled()) return conv2d_inference(x, weight, bias, {}, g);
   return add_bias("conv2d", conv2d_nobias(x, weight, g), bias);
 }
 
-Tensor conv2d_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g,
-                         double negative_slope) {
-  if (!GradMode::enabled()) return conv2d_inference(x, weight, bias, negative_slope, g);
-  return leaky_relu(conv2d(x, weight, bias, g), negative_slope);
+Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g,
+              const ConvActivation& act) {
+  if (!GradMode::enabled()) return conv2d_inference(x, weight, bias, act, g);
+  const Tensor y = conv2d(x, weight, bias, g);
+  if (act.kind == ConvActivation::Kind::leaky_relu) return leaky_relu(y, act.negative_slope);
+  if (act.kind == ConvActivation::Kind::prelu) return prelu(y, act.slopes);
+  return y;
 }
 
 Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g,

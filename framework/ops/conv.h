@@ -17,10 +17,10 @@ Conv2dGeometry conv_geometry(int64_t stride = 1, int64_t padding = 0, int64_t di
 // (Geometries are passed by reference: GCC 12.2 with AVX-512 miscompiles passing a constant one by value.)
 // With no graph recorded (inference) the bias is added in the kernel's pass over the output.
 Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias = Tensor(), const Conv2dGeometry& g = {});
-// leaky_relu(conv2d(x, weight, bias, g), negative_slope): with no graph recorded, bias and activation in the
+// act(conv2d(x, weight, bias, g)), leaky_relu or prelu: with no graph recorded, bias and activation in the
 // convolution's own pass (no temporaries); otherwise exactly that composition.
-Tensor conv2d_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g,
-                         double negative_slope);
+Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g,
+              const ConvActivation& act);
 
 // torch.nn.functional.conv_transpose2d: x [N, Cin, H, W], weight [Cin, Cout/groups, kh, kw], bias [Cout]
 // -> [N, Cout, Ho, Wo] with Ho = (H - 1) stride - 2 padding + dilation (kh - 1) + output_padding + 1.

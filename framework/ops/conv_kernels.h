@@ -3,7 +3,6 @@
 // oneDNN. The differentiable ops (ops/conv.h) are built from these; tests compare the two implementations.
 #pragma once
 #include <cstdint>
-#include <optional>
 
 #include "framework/core/tensor.h"
 
@@ -26,18 +25,29 @@ enum class ConvBackend { reference, onednn };
 // x: [N, Cin, H, W] (any strides), w: [Cout, Cin/groups, kh, kw] -> y: [N, Cout, Ho, Wo]. No bias.
 // gy: [N, Cout, Ho, Wo] -> gx with shape input_shape. x, gy -> gw with shape weight_shape.
 // Inputs have one floating dtype; outputs are fresh tensors (the oneDNN kernels may return channels-last strides).
-// Inference only (no graph): y = conv(x, w) + bias, then leaky_relu(y, *leaky_slope) when given, in one pass where
-// the kernel can fuse them; bias [Cout] may be undefined.
+// An activation applied to a convolution's output: leaky ReLU (negative_slope 0: ReLU) or PReLU (slopes [Cout]
+// or [1], learned).
+struct ConvActivation {
+  enum class Kind { none, leaky_relu, prelu };
+  Kind kind = Kind::none;
+  double negative_slope = 0;
+  Tensor slopes;
+  static ConvActivation leaky_relu(double negative_slope) { return {Kind::leaky_relu, negative_slope, Tensor()}; }
+  static ConvActivation prelu(const Tensor& slopes) { return {Kind::prelu, 0, slopes}; }
+};
+
+// Inference only (no graph): y = act(conv(x, w) + bias), in one pass where the kernel can fuse them; bias [Cout]
+// may be undefined.
 struct ConvKernels {
   Tensor (*forward)(const Tensor& x, const Tensor& w, const Conv2dGeometry& g);
-  Tensor (*forward_inference)(const Tensor& x, const Tensor& w, const Tensor& bias, std::optional<double> leaky_slope,
+  Tensor (*forward_inference)(const Tensor& x, const Tensor& w, const Tensor& bias, const ConvActivation& act,
                               const Conv2dGeometry& g);
   Tensor (*backward_input)(const Tensor& gy, const Tensor& w, const Shape& input_shape, const Conv2dGeometry& g);
   Tensor (*backward_weight)(const Tensor& x, const Tensor& gy, const Shape& weight_shape, const Conv2dGeometry& g);
 };
 
-// The unfused epilogue on a fresh conv output y (any dense layout), in place: y += bias; y = leaky_relu(y, slope).
-Tensor conv_epilogue_inplace(Tensor y, const Tensor& bias, std::optional<double> leaky_slope);
+// The unfused epilogue on a fresh conv output y (any dense layout): y += bias in place, then the activation.
+Tensor conv_epilogue(Tensor y, const Tensor& bias, const ConvActivation& act);
 
 const ConvKernels& conv_reference_kernels();
 // oneDNN kernels (float32 only; float64 falls back to the reference).

@@ -14,7 +14,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -367,14 +366,15 @@ RowMat weight_matrix(const Tensor& w, const Geo& geo) {
   return m;
 }
 
-// The inference primitive: bias and leaky ReLU (oneDNN's relu with a negative slope, as a post-op) in the
-// convolution's own pass over the output, instead of two more passes and a temporary.
-std::shared_ptr<const Entry> inference_entry(const Geo& geo, bool bias, std::optional<double> leaky_slope) {
+// The inference primitive: the bias, and the activation as a post-op (leaky ReLU as oneDNN's relu with a negative
+// slope, PReLU as its prelu), in the convolution's own pass over the output instead of passes and temporaries after.
+std::shared_ptr<const Entry> inference_entry(const Geo& geo, bool bias, const ConvActivation& act) {
   std::vector<int64_t> key = geo.key(kFwdInference);
-  const float slope = leaky_slope ? static_cast<float>(*leaky_slope) : 0.0f;
+  const float slope = static_cast<float>(act.negative_slope);
   int32_t slope_bits = 0;
   std::memcpy(&slope_bits, &slope, sizeof slope);
-  key.insert(key.end(), {bias ? 1 : 0, leaky_slope ? 1 : 0, slope_bits});
+  const int prelu_mask = act.kind == ConvActivation::Kind::prelu && act.slopes.numel() > 1 ? 1 << 1 : 0;
+  key.insert(key.end(), {bias ? 1 : 0, static_cast<int64_t>(act.kind), slope_bits, prelu_mask});
   {
     std::lock_guard<std::mutex> lock(cache_mutex);
     auto it = cache().find(key);
@@ -383,9 +383,10 @@ std::shared_ptr<const Entry> inference_entry(const Geo& geo, bool bias, std::opt
   const memory::desc src(geo.src(), dt::f32, tag::nhwc), dst(geo.dst(), dt::f32, tag::nhwc),
       wei(geo.wei(), dt::f32, tag::any), bia(memory::dims{geo.co}, dt::f32, tag::a);
   dnnl::primitive_attr attr = user_scratchpad();
-  if (leaky_slope) {
+  if (act.kind != ConvActivation::Kind::none) {
     dnnl::post_ops po;
-    po.append_eltwise(1.0f, dnnl::algorithm::eltwise_relu, slope, 0.0f);
+    if (act.kind == ConvActivation::Kind::leaky_relu) po.append_eltwise(1.0f, dnnl::algorithm::eltwise_relu, slope, 0.0f);
+    else po.append_prelu(prelu_mask);
     attr.set_post_ops(po);
   }
   auto e = std::make_shared<Entry>();
@@ -535,16 +536,26 @@ Tensor forward(const Tensor& x, const Tensor& w, const Conv2dGeometry& g) {
   });
 }
 
-Tensor forward_inference(const Tensor& x, const Tensor& w, const Tensor& bias, std::optional<double> leaky_slope,
+// A float32 [n] tensor as dense memory of `dims` (a copy in keep when it is not dense).
+memory vector_memory(const Tensor& t, const memory::dims& dims, Tensor& keep) {
+  keep = t.is_contiguous() ? t : t.contiguous_copy();
+  return memory(memory::desc(dims, dt::f32, dims.size() == 1 ? tag::a : tag::abcd), cpu_engine(), keep.data<float>());
+}
+
+Tensor forward_inference(const Tensor& x, const Tensor& w, const Tensor& bias, const ConvActivation& act,
                          const Conv2dGeometry& g) {
-  if (x.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().forward_inference(x, w, bias, leaky_slope, g);
+  if (x.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().forward_inference(x, w, bias, act, g);
   check_f32("conv2d", x, w);
   const Geo geo = make_geo("conv2d", x.shape(), w.shape(), g);
-  if (small_cin(geo)) return conv_epilogue_inplace(forward(x, w, g), bias, leaky_slope);
+  if (small_cin(geo)) return conv_epilogue(forward(x, w, g), bias, act);
   HF_CHECK(!bias.defined() || (bias.dtype() == DType::f32 && bias.dim() == 1 && bias.size(0) == geo.co),
            "conv2d: bias ", bias.describe(), " should be float32 [", geo.co, "]");
+  const bool prelu = act.kind == ConvActivation::Kind::prelu;
+  HF_CHECK(!prelu || (act.slopes.dtype() == DType::f32 && act.slopes.dim() == 1 &&
+                      (act.slopes.size(0) == 1 || act.slopes.size(0) == geo.co)),
+           "conv2d: prelu slopes ", act.slopes.describe(), " should be float32 [1] or [", geo.co, "]");
   return guarded("conv2d", geo, [&] {
-    auto e = inference_entry(geo, bias.defined(), leaky_slope);
+    auto e = inference_entry(geo, bias.defined(), act);
     Tensor xk;
     memory src = nhwc_memory(x, xk);
     std::shared_ptr<char> wh;
@@ -555,12 +566,11 @@ Tensor forward_inference(const Tensor& x, const Tensor& w, const Tensor& bias, s
                                          {DNNL_ARG_WEIGHTS, wei},
                                          {DNNL_ARG_DST, dst},
                                          {DNNL_ARG_SCRATCHPAD, scratchpad(e->scratch)}};
-    Tensor bk;
-    if (bias.defined()) {
-      bk = bias.is_contiguous() ? bias : bias.contiguous_copy();
-      args.emplace(DNNL_ARG_BIAS, memory(memory::desc({geo.co}, dt::f32, tag::a), cpu_engine(),
-                                         bk.data<float>()));
-    }
+    Tensor bk, sk;
+    if (bias.defined()) args.emplace(DNNL_ARG_BIAS, vector_memory(bias, {geo.co}, bk));
+    if (prelu)
+      args.emplace(DNNL_ARG_ATTR_MULTIPLE_POST_OP(0) | DNNL_ARG_WEIGHTS,
+                   vector_memory(act.slopes, {1, act.slopes.size(0), 1, 1}, sk));
     e->prim.execute(cpu_stream(), args);
     cpu_stream().wait();
     return y;

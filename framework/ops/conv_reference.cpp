@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "framework/core/iter.h"
 #include "framework/core/threads.h"
+#include "framework/ops/activation.h"
 #include "framework/ops/conv_kernels.h"
 
 namespace hf {
@@ -211,34 +211,23 @@ Tensor reference_backward_weight(const Tensor& x, const Tensor& gy_in, const Sha
 
 }  // namespace
 
-Tensor conv_epilogue_inplace(Tensor y, const Tensor& bias, std::optional<double> leaky_slope) {
+Tensor conv_epilogue(Tensor y, const Tensor& bias, const ConvActivation& act) {
   if (bias.defined()) {
     HF_CHECK(bias.dim() == 1 && bias.size(0) == y.size(1) && bias.dtype() == y.dtype(), "conv2d: bias ",
              bias.describe(), " should be [", y.size(1), "] of the output's dtype");
     y.add_(Tensor::make_view(bias.storage(), bias.offset(), {1, y.size(1), 1, 1}, {0, bias.strides()[0], 0, 0},
                              bias.dtype()));
   }
-  if (leaky_slope) {
-    dispatch_float(y.dtype(), "conv2d leaky_relu", [&]<typename T>() {
-      T* p = static_cast<T*>(y.storage()->data()) + y.offset();
-      const T a = static_cast<T>(*leaky_slope);
-      for_each_run<1>(y.shape(), {y.strides()}, [&](const Offsets<1>& o, int64_t n, const Offsets<1>& st) {
-        for (int64_t i = 0; i < n; ++i) {
-          T& v = p[o[0] + i * st[0]];
-          v = v > 0 ? v : a * v;
-        }
-      });
-    });
-    y.bump_version();
-  }
+  if (act.kind == ConvActivation::Kind::leaky_relu) return leaky_relu(y, act.negative_slope);
+  if (act.kind == ConvActivation::Kind::prelu) return prelu(y, act.slopes);
   return y;
 }
 
 namespace {
 
-Tensor reference_forward_inference(const Tensor& x, const Tensor& w, const Tensor& bias,
-                                   std::optional<double> leaky_slope, const Conv2dGeometry& g) {
-  return conv_epilogue_inplace(reference_forward(x, w, g), bias, leaky_slope);
+Tensor reference_forward_inference(const Tensor& x, const Tensor& w, const Tensor& bias, const ConvActivation& act,
+                                   const Conv2dGeometry& g) {
+  return conv_epilogue(reference_forward(x, w, g), bias, act);
 }
 
 }  // namespace

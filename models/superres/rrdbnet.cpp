@@ -48,7 +48,7 @@ ResidualDenseBlock::ResidualDenseBlock(int64_t nf, int64_t gc, Generator& gen, D
 Tensor ResidualDenseBlock::forward(const Tensor& x) const {
   check_shape(x, {-1, num_feat_, -1, -1}, "ResidualDenseBlock");
   Tensors feats{x};
-  for (int k = 0; k < 4; ++k) feats.push_back(conv_[k]->forward_leaky_relu(concat(feats, 1), 0.2));
+  for (int k = 0; k < 4; ++k) feats.push_back(conv_[k]->forward(concat(feats, 1), ConvActivation::leaky_relu(0.2)));
   return conv_[4]->forward(concat(feats, 1)) * 0.2 + x;
 }
 
@@ -94,9 +94,9 @@ Tensor Rrdbnet::forward(const Tensor& x, Generator*) const {
   // inference holds two of them at a time, not three or four (the graph keeps what training needs anyway).
   for (const auto& conv : {conv_up1_, conv_up2_}) {
     feat = resize_nearest(feat, feat.size(2) * 2, feat.size(3) * 2);
-    feat = conv->forward_leaky_relu(feat, 0.2);
+    feat = conv->forward(feat, ConvActivation::leaky_relu(0.2));
   }
-  feat = conv_hr_->forward_leaky_relu(feat, 0.2);
+  feat = conv_hr_->forward(feat, ConvActivation::leaky_relu(0.2));
   return conv_last_->forward(feat);
 }
 

@@ -6,6 +6,7 @@
 #include "framework/ops/activation.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/resample.h"
+#include "framework/ops/shape.h"
 
 namespace hf::superres {
 
@@ -49,15 +50,15 @@ SrvggNetCompact::SrvggNetCompact(int64_t in, int64_t out, const SrvggOptions& op
   }
 }
 
-Tensor SrvggNetCompact::activate(size_t i, const Tensor& x) const {
-  if (opt_.act_type == "prelu") return prelus_[i]->forward(x);
-  return opt_.act_type == "relu" ? relu(x) : leaky_relu(x, 0.1);
+ConvActivation SrvggNetCompact::activation(size_t i, DType dtype) const {
+  if (opt_.act_type == "prelu") return ConvActivation::prelu(to_dtype(prelus_[i]->weight, dtype));
+  return ConvActivation::leaky_relu(opt_.act_type == "relu" ? 0.0 : 0.1);
 }
 
 Tensor SrvggNetCompact::forward(const Tensor& x, Generator*) const {
   check_shape(x, {-1, in_, -1, -1}, "SRVGGNetCompact");
   Tensor h = x;
-  for (size_t k = 0; k + 1 < convs_.size(); ++k) h = activate(k, convs_[k]->forward(h));
+  for (size_t k = 0; k + 1 < convs_.size(); ++k) h = convs_[k]->forward(h, activation(k, h.dtype()));
   h = pixel_shuffle(convs_.back()->forward(h), opt_.scale);
   return h + resize_nearest(x, x.size(2) * opt_.scale, x.size(3) * opt_.scale);
 }

@@ -50,7 +50,8 @@ class SrvggNetCompact : public pix2pix::ImageTranslator {
   const SrvggOptions& options() const { return opt_; }
 
  private:
-  Tensor activate(size_t i, const Tensor& x) const;
+  // Layer i's activation, fused into its conv at inference.
+  ConvActivation activation(size_t i, DType dtype) const;
 
   int64_t in_, out_;
   SrvggOptions opt_;

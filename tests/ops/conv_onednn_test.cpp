@@ -134,20 +134,24 @@ void check_case(const Case& c, Layout l, DType dt, double rtol) {
   const Tensor x = make(x64, l, dt), w = make(w64, Layout::nchw, dt), gyt = make(gy64, l, dt);
   const std::string what = std::string(c.name) + " [" + layout_name(l) + ", " + dtype_name(dt) + "]";
   expect_close(what + " forward", k.forward(x, w, c.g), nv.ys(), y, rtol);
-  // Inference: the bias and the leaky ReLU fused into the forward, or the bias alone, or neither.
-  const Tensor b64 = test::uniform64({c.co}, 14, -1, 1, false);
-  const std::vector<double> bv = b64.to_double_vector();
-  std::vector<double> yb(y.size()), ya(y.size());
+  // Inference: the bias and an activation fused into the forward, or the bias alone, or neither.
+  const Tensor b64 = test::uniform64({c.co}, 14, -1, 1, false), s64 = test::uniform64({c.co}, 15, 0.1, 0.5, false);
+  const std::vector<double> bv = b64.to_double_vector(), sv = s64.to_double_vector();
+  std::vector<double> yb(y.size()), ya(y.size()), yp(y.size());
   const int64_t plane = nv.ho * nv.wo;
   for (size_t i = 0; i < y.size(); ++i) {
-    yb[i] = y[i] + bv[(static_cast<int64_t>(i) / plane) % c.co];
+    const int64_t ch = (static_cast<int64_t>(i) / plane) % c.co;
+    yb[i] = y[i] + bv[ch];
     ya[i] = yb[i] > 0 ? yb[i] : 0.2 * yb[i];
+    yp[i] = yb[i] > 0 ? yb[i] : sv[ch] * yb[i];
   }
-  const Tensor b = Tensor::empty({c.co}, dt).copy_(b64);
-  expect_close(what + " forward_inference, bias + leaky ReLU", k.forward_inference(x, w, b, 0.2, c.g), nv.ys(), ya,
-               rtol);
-  expect_close(what + " forward_inference, bias", k.forward_inference(x, w, b, std::nullopt, c.g), nv.ys(), yb, rtol);
-  expect_close(what + " forward_inference", k.forward_inference(x, w, Tensor(), std::nullopt, c.g), nv.ys(), y, rtol);
+  const Tensor b = Tensor::empty({c.co}, dt).copy_(b64), sl = Tensor::empty({c.co}, dt).copy_(s64);
+  expect_close(what + " forward_inference, bias + leaky ReLU",
+               k.forward_inference(x, w, b, ConvActivation::leaky_relu(0.2), c.g), nv.ys(), ya, rtol);
+  expect_close(what + " forward_inference, bias + PReLU", k.forward_inference(x, w, b, ConvActivation::prelu(sl), c.g),
+               nv.ys(), yp, rtol);
+  expect_close(what + " forward_inference, bias", k.forward_inference(x, w, b, {}, c.g), nv.ys(), yb, rtol);
+  expect_close(what + " forward_inference", k.forward_inference(x, w, Tensor(), {}, c.g), nv.ys(), y, rtol);
   expect_close(what + " backward_input", k.backward_input(gyt, w, nv.xs(), c.g), nv.xs(), gx, rtol);
   const Tensor gwt = k.backward_weight(x, gyt, nv.ws(), c.g);
   EXPECT_TRUE(gwt.is_contiguous()) << what;

@@ -249,22 +249,34 @@ TEST(Conv2d, Gradients) {
   }, {test::uniform64({2, 2, 5, 6}, 63), test::uniform64({2, 2, 2, 3}, 64)});
 }
 
-TEST(Conv2d, LeakyReluFusedAtInferenceEqualsTheComposition) {
-  // With a graph: the composition itself, so its gradients are those of conv2d and leaky_relu.
-  expect_gradients("conv2d_leaky_relu", [](const Tensors& in) {
-    return Tensors{conv2d_leaky_relu(in[0], in[1], in[2], conv_geometry(1, 1), 0.2)};
+TEST(Conv2d, ActivationFusedAtInferenceEqualsTheComposition) {
+  // With a graph: the composition itself, so its gradients are those of conv2d, leaky_relu and prelu.
+  expect_gradients("conv2d + leaky_relu", [](const Tensors& in) {
+    return Tensors{conv2d(in[0], in[1], in[2], conv_geometry(1, 1), ConvActivation::leaky_relu(0.2))};
   }, {test::uniform64({2, 3, 5, 5}, 70), test::uniform64({4, 3, 3, 3}, 71), test::uniform64({4}, 72)});
-  // Without: one fused kernel (oneDNN's post-op for float32), the same values as the composition.
+  expect_gradients("conv2d + prelu", [](const Tensors& in) {
+    return Tensors{conv2d(in[0], in[1], in[2], conv_geometry(1, 1), ConvActivation::prelu(in[3]))};
+  }, {test::uniform64({2, 3, 5, 5}, 76), test::uniform64({4, 3, 3, 3}, 77), test::uniform64({4}, 78),
+      test::uniform64({4}, 79, 0.1, 0.5)});
+  // Without: one fused kernel (oneDNN's post-ops for float32), the same values as the composition.
   for (int64_t cin : {3, 16}) {  // 3: the few-channel path
     const Tensor x = to_dtype(test::uniform64({2, cin, 6, 7}, 73, -1, 1, false), DType::f32);
     const Tensor w = to_dtype(test::uniform64({8, cin, 3, 3}, 74, -1, 1, false), DType::f32);
     const Tensor b = to_dtype(test::uniform64({8}, 75, -1, 1, false), DType::f32);
-    const Tensor with_bias = conv2d(x, w, b, conv_geometry(1, 1));
-    const Tensor want = leaky_relu(with_bias, 0.2);
+    const Tensor slopes = to_dtype(test::uniform64({8}, 80, 0.1, 0.5, false), DType::f32);
+    const Tensor one = Tensor::full({1}, 0.3, DType::f32);
+    const Conv2dGeometry g = conv_geometry(1, 1);
+    const Tensor with_bias = conv2d(x, w, b, g);
+    const Tensor leaky = leaky_relu(with_bias, 0.2), relu0 = leaky_relu(with_bias, 0.0),
+                 pre = prelu(with_bias, slopes), pre1 = prelu(with_bias, one);
     NoGradGuard ng;
-    expect_values(conv2d_leaky_relu(x, w, b, conv_geometry(1, 1), 0.2), want.to_double_vector(), 1e-5);
-    expect_values(conv2d(x, w, b, conv_geometry(1, 1)), with_bias.to_double_vector(), 1e-5);
-    expect_error([&] { conv2d_leaky_relu(x, w, Tensor::zeros({7}), conv_geometry(1, 1), 0.2); }, "bias must be [8]");
+    expect_values(conv2d(x, w, b, g, ConvActivation::leaky_relu(0.2)), leaky.to_double_vector(), 1e-5);
+    expect_values(conv2d(x, w, b, g, ConvActivation::leaky_relu(0.0)), relu0.to_double_vector(), 1e-5);
+    expect_values(conv2d(x, w, b, g, ConvActivation::prelu(slopes)), pre.to_double_vector(), 1e-5);
+    expect_values(conv2d(x, w, b, g, ConvActivation::prelu(one)), pre1.to_double_vector(), 1e-5);
+    expect_values(conv2d(x, w, b, g), with_bias.to_double_vector(), 1e-5);
+    expect_error([&] { conv2d(x, w, Tensor::zeros({7}), g, ConvActivation::leaky_relu(0.2)); }, "bias must be [8]");
+    expect_error([&] { conv2d(x, w, b, g, ConvActivation::prelu(Tensor::zeros({3}))); }, "prelu slopes");
   }
 }
 
