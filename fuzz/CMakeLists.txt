@@ -35,7 +35,7 @@ target_link_libraries(fuzz_mesh PRIVATE hf_fuzz_tensor OpenMeshCore)
 
 hf_fuzz_target(fuzz_manifest manifest_fuzz.cpp ${PROJECT_SOURCE_DIR}/datasets/scan_set/scan_set.cpp
                ${PROJECT_SOURCE_DIR}/datasets/template/head_template.cpp ${_fw}/io/image/image.cpp
-               ${_fw}/io/mesh/mesh.cpp ${_fw}/train/run_dir.cpp)
+               ${_fw}/io/mesh/mesh.cpp ${_fw}/train/run_dir.cpp ${_fw}/core/sha256.cpp)
 target_link_libraries(fuzz_manifest PRIVATE hf_fuzz_tensor OpenMeshCore OpenImageIO OpenImageIO_Util yaml-cpp crypto)
 
 hf_fuzz_target(fuzz_checkpoint checkpoint_fuzz.cpp ${_fw}/io/checkpoint/checkpoint.cpp ${_fw}/io/hdf5/h5file.cpp

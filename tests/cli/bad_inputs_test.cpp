@@ -437,6 +437,14 @@ std::vector<Case> corpus() {
                  return std::string("info in/crash.h5");
                },
                1, {"checkpoint in/crash.h5 is corrupt (the HDF5 library could not read it: "}});
+  // fuzz_checkpoint's slow input: the config string declares 4 GiB in a 16 KB file (refused before allocating).
+  c.push_back({"CheckpointHugeDeclaredString",
+               [](Inputs& in) {
+                 fs::create_directories(in.dir() / "in");
+                 fs::copy_file(kRoot / "fuzz/corpus/checkpoint/unsealed_config_string_4gib.h5", in.dir() / "in/huge.h5");
+                 return std::string("info in/huge.h5");
+               },
+               1, {"checkpoint in/huge.h5: dataset 'config' declares 1 element(s) of 4294967010 byte(s), more than a file of"}});
   c.push_back({"CheckpointGarbage",
                [](Inputs& in) { in.write("in/junk.h5", "not an hdf5 file at all"); return "info in/junk.h5"; }, 1,
                {"in/junk.h5"}});

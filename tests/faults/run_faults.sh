@@ -4,7 +4,8 @@
 # read-only output folder must exit 1 naming the file or folder and the reason, with the previous checkpoint intact.
 #   bash tests/faults/run_faults.sh [--kills N] [--write-kills N] [--build DIR] [--keep]
 # Defaults: 100 random kills (that met a running process), 10 kills during checkpoint writes, build/. The disk cases mount small tmpfs folders and
-# need root (CAP_SYS_ADMIN); without it they are skipped, saying so. Prints one line per check and a summary;
+# need root (CAP_SYS_ADMIN); without it they are skipped, saying so. Prints one line per kill (with its UTC time),
+# one line per check and a summary;
 # exits 1 when a check fails. Only processes this script started are killed, by their pid.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -67,11 +68,14 @@ for ((i = 1; landed < kills && i <= 3 * kills; i++)); do
   "$hf" train "$config" --out "$run" --resume auto --quiet >/dev/null 2>"$work/err" &
   pid=$!
   sleep_ms "$duration_ms"
-  if kill -KILL "$pid" 2>/dev/null; then landed=$((landed + 1)); else finished_early=$((finished_early + 1)); fi
+  what="finished before its kill"
+  if kill -KILL "$pid" 2>/dev/null; then landed=$((landed + 1)); what="kill $landed"; else finished_early=$((finished_early + 1)); fi
   wait "$pid" 2>/dev/null || true
-  compgen -G "$run/checkpoints/.*.tmp.*" >/dev/null && mid_write=$((mid_write + 1))
-  if [ -f "$run/checkpoints/latest.h5" ] && ! "$hf" info "$run/checkpoints/latest.h5" >/dev/null 2>&1; then
-    fail "kill $i left an unreadable latest.h5"
+  compgen -G "$run/checkpoints/.*.tmp.*" >/dev/null && { mid_write=$((mid_write + 1)); what="$what, inside a write"; }
+  # One line a try, with the time, so that a failure can be placed beside whatever else ran on the machine.
+  echo "try $i $(date -u +%H:%M:%S.%N | cut -c1-12): $what"
+  if [ -f "$run/checkpoints/latest.h5" ] && ! "$hf" info "$run/checkpoints/latest.h5" >/dev/null 2>"$work/info_err"; then
+    fail "kill $i left an unreadable latest.h5 ($(date -u +%H:%M:%S); $hf modified $(date -u -r "$hf" +%H:%M:%S)): $(head -c 400 "$work/info_err")"
   fi
   # A finished run starts over, so that every kill meets a run in progress.
   if [ -f "$run/checkpoints/ckpt-600.h5" ]; then
@@ -106,8 +110,9 @@ for ((i = 1; i <= write_kills; i++)); do
   [ "$got" = 1 ] || kill -KILL "$pid" 2>/dev/null || true
   wait "$pid" 2>/dev/null || true
   if [ "$got" = 1 ] && compgen -G "$run/checkpoints/.ckpt-*.tmp.*" >/dev/null; then caught=$((caught + 1)); fi
-  if [ -f "$run/checkpoints/latest.h5" ] && ! "$hf" info "$run/checkpoints/latest.h5" >/dev/null 2>&1; then
-    fail "write kill $i left an unreadable latest.h5"
+  echo "write kill $i $(date -u +%H:%M:%S.%N | cut -c1-12): $([ "$got" = 1 ] && echo "inside a write" || echo "no write met")"
+  if [ -f "$run/checkpoints/latest.h5" ] && ! "$hf" info "$run/checkpoints/latest.h5" >/dev/null 2>"$work/info_err"; then
+    fail "write kill $i left an unreadable latest.h5 ($(date -u +%H:%M:%S)): $(head -c 400 "$work/info_err")"
   fi
   [ -f "$run/checkpoints/ckpt-600.h5" ] && rm -rf "$run"
 done

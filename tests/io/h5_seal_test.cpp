@@ -109,6 +109,39 @@ TEST_F(H5SealTest, LibHdf5sCrashOnFuzzCheckpointsInputIsRefusedWithoutACrash) {
   EXPECT_TRUE(is_checkpoint_file(crash));
 }
 
+TEST_F(H5SealTest, ADeclaredSizeBeyondTheFileIsRefusedBeforeAnythingIsAllocated) {
+  // fuzz_checkpoint's slow input: a mutated byte made the config string's declared length 4294967010 bytes (a
+  // 16 KB file); the loader allocated and zeroed 4 GiB before HDF5 failed to read it (30 s in the child).
+  const fs::path slow = dir_ / "slow.h5";
+  fs::copy_file(test::source_root() / "fuzz/corpus/checkpoint/unsealed_config_string_4gib.h5", slow);
+  const std::string size = std::to_string(fs::file_size(slow));
+  expect_error([&] { load_checkpoint(slow); },
+               {"checkpoint " + slow.string() + ": dataset 'config' declares 1 element(s) of 4294967010 byte(s), "
+                "more than a file of " + size + " bytes holds"});
+  expect_error([&] { H5File::open(slow); },
+               {slow.string() + " is corrupt (the HDF5 library could not read it: dataset '/config' declares",
+                "more than a file of " + size + " bytes holds"});
+  // A tensor whose declared shape (2^30 floats, 4 GiB) has no storage in a small file: HDF5 would read fill values.
+  const fs::path big = checkpoint("big.h5");
+  {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    const hid_t f = H5Fopen(big.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, "/model/parameters/w", H5P_DEFAULT), 0);
+    const hsize_t dims[2] = {hsize_t{1} << 15, hsize_t{1} << 15};
+    const hid_t space = H5Screate_simple(2, dims, nullptr);
+    const hid_t ds = H5Dcreate2(f, "/model/parameters/w", H5T_IEEE_F32LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(ds, 0);
+    H5Dclose(ds);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  seal_hdf5_file(big);  // so that the in-process reader's own check is the one tested
+  expect_error([&] { load_checkpoint(big); },
+               {"checkpoint " + big.string() + ": tensor 'model/parameters/w' declares 1073741824 element(s) of 4 "
+                "byte(s), more than a file of " + std::to_string(fs::file_size(big)) + " bytes holds (corrupt file?)"});
+}
+
 TEST_F(H5SealTest, UnsealedFilesAreReadInAChildFirstAndStillLoad) {
   // The issue-10 checkpoint, written before seals.
   const fs::path old = dir_ / "geometry_d9cf066.h5";

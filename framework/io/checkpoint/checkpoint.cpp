@@ -3,9 +3,11 @@
 #include "framework/core/sha256.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -29,8 +31,30 @@ using H5 = detail::H5Id;
 struct File {
   fs::path path;
   H5 file;
+  mutable int64_t file_bytes = -1;  // the file's size, taken on first use
 
   [[noreturn]] void fail(const std::string& what) const { HF_FAIL("checkpoint ", path.string(), ": ", what); }
+
+  // A declared size is checked against the file before anything is allocated (declared_size_problem); `ds` is the
+  // dataset, or -1 for an attribute.
+  void check_declared_size(hid_t ds, uint64_t elements, size_t element_bytes, const std::string& what) const {
+    if (file_bytes < 0) {
+      std::error_code ec;
+      const auto n = fs::file_size(path, ec);
+      file_bytes = ec ? 0 : static_cast<int64_t>(n);
+    }
+    const std::string problem = declared_size_problem(ds, elements, element_bytes, static_cast<uint64_t>(file_bytes));
+    if (!problem.empty()) fail(what + " " + problem);
+  }
+  uint64_t element_count(const std::vector<hsize_t>& dims, const std::string& what) const {
+    const std::optional<uint64_t> n = io::element_count(dims);
+    if (!n) fail(what + " declares more elements than 64 bits count (corrupt file?)");
+    return *n;
+  }
+  // A scalar (one-element) attribute or dataset, as the writer stores them.
+  void check_one_element(hid_t space, const std::string& what) const {
+    if (H5Sget_simple_extent_npoints(space) != 1) fail(what + " should hold one value");
+  }
 
   H5 create_group(hid_t parent, const std::string& name, const std::string& where) const {
     H5 gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
@@ -93,6 +117,8 @@ struct File {
     H5 attr = open_attr(obj, name, where);
     H5 type(H5Aget_type(attr.get()), H5Tclose);
     if (H5Tget_class(type.get()) != H5T_STRING) fail("attribute '" + where + "' is not a string");
+    H5 space(H5Aget_space(attr.get()), H5Sclose);
+    check_one_element(space.get(), "attribute '" + where + "'");
     if (H5Tis_variable_str(type.get()) > 0) {
       H5 mem(H5Tcopy(H5T_C_S1), H5Tclose);
       H5Tset_size(mem.get(), H5T_VARIABLE);
@@ -103,6 +129,7 @@ struct File {
       return out;
     }
     size_t n = H5Tget_size(type.get());
+    check_declared_size(-1, 1, n, "attribute '" + where + "'");
     std::string buf(n, '\0');
     if (H5Aread(attr.get(), type.get(), buf.data()) < 0) fail("cannot read attribute '" + where + "'");
     buf.resize(std::strlen(buf.c_str()));
@@ -113,6 +140,8 @@ struct File {
     H5 attr = open_attr(obj, name, where);
     H5 type(H5Aget_type(attr.get()), H5Tclose);
     if (H5Tget_class(type.get()) != cls) fail("attribute '" + where + "' has the wrong type");
+    H5 space(H5Aget_space(attr.get()), H5Sclose);
+    check_one_element(space.get(), "attribute '" + where + "'");
     T v{};
     if (H5Aread(attr.get(), mem_type, &v) < 0) fail("cannot read attribute '" + where + "'");
     return v;
@@ -135,6 +164,8 @@ struct File {
     if (!ds.ok()) fail(std::string("cannot open dataset '") + name + "'");
     H5 type(H5Dget_type(ds.get()), H5Tclose);
     if (H5Tget_class(type.get()) != H5T_STRING) fail(std::string("dataset '") + name + "' is not a string");
+    H5 space(H5Dget_space(ds.get()), H5Sclose);
+    check_one_element(space.get(), std::string("dataset '") + name + "'");
     if (H5Tis_variable_str(type.get()) > 0) {
       H5 mem(H5Tcopy(H5T_C_S1), H5Tclose);
       H5Tset_size(mem.get(), H5T_VARIABLE);
@@ -145,6 +176,7 @@ struct File {
       H5free_memory(s);
       return out;
     }
+    check_declared_size(ds.get(), 1, H5Tget_size(type.get()), std::string("dataset '") + name + "'");
     std::string buf(H5Tget_size(type.get()), '\0');
     if (H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
       fail(std::string("cannot read dataset '") + name + "'");
@@ -189,6 +221,7 @@ struct File {
     if (rank < 0) fail("cannot read the shape of tensor '" + where + "'");
     std::vector<hsize_t> dims(static_cast<size_t>(rank));
     if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+    check_declared_size(ds.get(), element_count(dims, "tensor '" + where + "'"), size, "tensor '" + where + "'");
     Shape shape(dims.begin(), dims.end());
     Tensor t = Tensor::empty(shape, dt);
     if (t.numel() > 0 && H5Dread(ds.get(), mem_type_of(dt), H5S_ALL, H5S_ALL, H5P_DEFAULT, t.raw_data()) < 0)
@@ -395,7 +428,9 @@ Checkpoint read_checkpoint(const fs::path& file) {
       H5 ds(H5Dopen2(g.get(), name.c_str(), H5P_DEFAULT), H5Dclose);
       RngRecord rec{};
       H5 ftype(ds.ok() ? H5Dget_type(ds.get()) : -1, H5Tclose);
+      H5 space(ds.ok() ? H5Dget_space(ds.get()) : -1, H5Sclose);
       if (!ds.ok() || !ftype.ok() || H5Tget_class(ftype.get()) != H5T_COMPOUND || H5Tget_nmembers(ftype.get()) != 4 ||
+          !space.ok() || H5Sget_simple_extent_npoints(space.get()) != 1 ||
           H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &rec) < 0)
         f.fail("cannot read random stream 'rng/" + name + "' (expected a compound {state, inc, has_spare, spare})");
       ck.rngs.emplace_back(name, Generator::State{rec.state, rec.inc, rec.has_spare != 0, rec.spare});

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
@@ -26,6 +27,7 @@ namespace fs = std::filesystem;
 using detail::H5Id;
 
 static_assert(std::is_same_v<hid_t, int64_t>, "reserve_seal takes an hid_t as int64_t");
+static_assert(std::is_same_v<hsize_t, unsigned long long>, "element_count takes HDF5 dimensions");
 
 namespace {
 
@@ -59,7 +61,8 @@ ssize_t read_at(int fd, char* buf, size_t n, off_t offset) {
 // SHA-256 (hex) of the bytes from kSealBytes to the end of the file; "" when reading fails.
 std::string payload_sha256(int fd) {
   Sha256 h;
-  std::vector<char> buf(1 << 20);
+  // 64 KiB at a time: as fast as larger reads, and no fresh mapping (and its page faults) per file.
+  std::vector<char> buf(1 << 16);
   for (off_t at = kSealBytes;;) {
     const ssize_t r = read_at(fd, buf.data(), buf.size(), at);
     if (r < 0) return "";
@@ -122,6 +125,34 @@ constexpr int kChildOther = 4;  // another exception (std::bad_alloc of a huge d
 }
 
 }  // namespace
+
+std::string declared_size_problem(int64_t ds, uint64_t elements, size_t element_bytes, uint64_t file_bytes) {
+  bool chunked = false;
+  if (ds >= 0) {
+    H5Id dcpl(H5Dget_create_plist(static_cast<hid_t>(ds)), H5Pclose);
+    const H5D_layout_t layout = dcpl.ok() ? H5Pget_layout(dcpl.get()) : H5D_LAYOUT_ERROR;
+    if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS && layout != H5D_CHUNKED)
+      return "has a storage layout headforge does not read (expected compact, contiguous or chunked)";
+    if (H5Pget_external_count(dcpl.get()) != 0) return "keeps its data in other files";
+    chunked = layout == H5D_CHUNKED;
+  }
+  constexpr uint64_t kMaxDeflateRatio = 1032;
+  const uint64_t limit = file_bytes > UINT64_MAX / kMaxDeflateRatio ? UINT64_MAX : file_bytes * (chunked ? kMaxDeflateRatio : 1);
+  if (element_bytes == 0 || elements <= limit / element_bytes) return "";
+  return "declares " + std::to_string(elements) + " element(s) of " + std::to_string(element_bytes) +
+         " byte(s), more than a file of " + std::to_string(file_bytes) + " bytes holds" +
+         (chunked ? " even compressed" : "") + " (corrupt file?)";
+}
+
+std::optional<uint64_t> element_count(const std::vector<unsigned long long>& dims) {
+  if (std::find(dims.begin(), dims.end(), 0ULL) != dims.end()) return 0;
+  uint64_t n = 1;
+  for (const unsigned long long d : dims) {
+    if (n > UINT64_MAX / d) return std::nullopt;
+    n *= d;
+  }
+  return n;
+}
 
 void reserve_seal(int64_t fcpl) {
   HF_CHECK(H5Pset_userblock(static_cast<hid_t>(fcpl), static_cast<hsize_t>(kSealBytes)) >= 0,
@@ -230,6 +261,7 @@ namespace {
 struct Walk {
   std::string who;
   hid_t file;
+  uint64_t file_bytes;
 
   [[noreturn]] void fail(const std::string& what) const {
     HF_FAIL(who, " is corrupt (the HDF5 library could not read it: ", what, ")");
@@ -259,6 +291,8 @@ struct Walk {
       H5Id space(H5Aget_space(a.get()), H5Sclose);
       const hssize_t n = space.ok() ? H5Sget_simple_extent_npoints(space.get()) : -1;
       if (!type.ok() || n < 0) fail("attribute " + std::to_string(i) + " of '" + where + "'");
+      const std::string p = declared_size_problem(-1, static_cast<uint64_t>(n), H5Tget_size(type.get()), file_bytes);
+      if (!p.empty()) fail("attribute " + std::to_string(i) + " of '" + where + "' " + p);
       read_elements(type.get(), space.get(), static_cast<hsize_t>(n), "an attribute of '" + where + "'",
                     [&](hid_t mem, void* buf) { return H5Aread(a.get(), mem, buf); });
     }
@@ -273,6 +307,11 @@ struct Walk {
     if (rank < 0) fail("the shape of dataset '" + where + "'");
     std::vector<hsize_t> dims(static_cast<size_t>(rank));
     if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+    const std::optional<uint64_t> n = element_count(dims);
+    const size_t element_bytes = std::max<size_t>(1, H5Tget_size(type.get()));
+    const std::string problem = n ? declared_size_problem(ds, *n, element_bytes, file_bytes)
+                                  : "declares more elements than 64 bits count";
+    if (!problem.empty()) fail("dataset '" + where + "' " + problem);
     if (rank == 0) {
       read_elements(type.get(), space.get(), 1, "dataset '" + where + "'",
                     [&](hid_t mem, void* buf) { return H5Dread(ds, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf); });
@@ -284,8 +323,7 @@ struct Walk {
         fail("dataset '" + where + "' declares more elements than it can hold");
       row *= dims[static_cast<size_t>(d)];
     }
-    const size_t elem = std::max<size_t>(1, H5Tget_size(type.get()));
-    const hsize_t rows_per_read = std::max<hsize_t>(1, (hsize_t{64} << 20) / std::max<hsize_t>(1, row * elem));
+    const hsize_t rows_per_read = std::max<hsize_t>(1, (hsize_t{64} << 20) / std::max<hsize_t>(1, row * element_bytes));
     for (hsize_t first = 0; first < dims[0]; first += rows_per_read) {
       std::vector<hsize_t> start(dims.size(), 0), count = dims;
       start[0] = first;
@@ -313,7 +351,9 @@ struct Walk {
 
 void read_every_hdf5_object(const fs::path& file, const std::string& label) {
   detail::silence_hdf5();
-  Walk w{label + file.string(), -1};
+  std::error_code ec;
+  const uintmax_t bytes = fs::file_size(file, ec);
+  Walk w{label + file.string(), -1, ec ? 0 : static_cast<uint64_t>(bytes)};
   H5Id f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!f.ok()) HF_FAIL(w.who, ": HDF5 cannot open it (truncated or corrupt file)");
   w.file = f.get();

@@ -11,7 +11,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace hf::io {
 
@@ -35,6 +37,16 @@ bool verify_hdf5_seal(const std::filesystem::path& file, const std::string& labe
 // it; libhdf5 opens no such file). An hf::Error thrown there is rethrown here as it is; a crash or another
 // failure of the child throws "LABEL FILE is corrupt (the HDF5 library could not read it: WHY)".
 void vet_hdf5_file(const std::filesystem::path& file, const std::string& label, const std::function<void()>& read_all);
+
+// Why an object of `file_bytes` bytes' file cannot hold what it declares, or "" when it can: `elements` elements
+// of `element_bytes` bytes in dataset `ds` (an hid_t), or in an attribute when `ds` is negative. Checked before
+// anything is allocated, since a corrupt shape or string length would otherwise allocate and read gigabytes. The
+// data of an attribute or of a compact or contiguous dataset lies in the file, uncompressed; a chunked one may be
+// compressed (deflate packs at most 1032:1); other layouts (virtual, external files) are refused.
+std::string declared_size_problem(int64_t ds, uint64_t elements, size_t element_bytes, uint64_t file_bytes);
+
+// The element count of a shape, or nullopt when it does not fit in 64 bits.
+std::optional<uint64_t> element_count(const std::vector<unsigned long long>& dims);
 
 // Reads every group, dataset (all of its elements) and attribute of `file`: the child's walk for files whose own
 // reader reads them lazily (H5File). Throws hf::Error naming the object HDF5 could not read.
