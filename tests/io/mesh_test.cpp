@@ -219,6 +219,10 @@ TEST_F(MeshIO, BadInputsNameTheFile) {
     read_mesh(write_text("format.ply",
                          "ply\nformat asc\x01ii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n"));
   }, {"format.ply", "line 2 of the PLY header"});
+  // OpenMesh reads "PLY" as the magic too: the header after it was not checked (fuzz_mesh: SEGV in can_u_read).
+  expect_error([&] {
+    read_mesh(write_text("upper.ply", "PLY\nform.t ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n"));
+  }, {"upper.ply", "line 2 of the PLY header is not"});
   expect_error([&] {
     read_mesh(write_text("prop.ply", "ply\nformat ascii 1.0\nproperty float y\nelement vertex 1\nend_header\n0\n"));
   }, {"prop.ply", "line 3 of the PLY header is a property before any 'element' line"});

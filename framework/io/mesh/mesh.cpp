@@ -225,7 +225,7 @@ ElementCounts count_elements(const fs::path& path, bool obj) {
     int64_t count = 0;
     ls >> word;
     if (lines == 0) {
-      magic = word == "ply";
+      magic = word == "ply" || word == "PLY";  // OpenMesh takes both (fuzz_mesh: a spoilt header after "PLY", SEGV)
       if (!magic) break;  // OpenMesh refuses it
       continue;
     }
