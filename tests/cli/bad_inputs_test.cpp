@@ -429,22 +429,20 @@ std::vector<Case> corpus() {
   c.push_back({"CheckpointByteFlipped",
                [](Inputs& in) { const fs::path k = in.checkpoint(); in.flip_byte(k, 0.6); return resume_args(k); }, 1,
                {"checkpoint ", "ckpt-4.h5 is corrupt: its checksum does not match (truncated or altered)"}});
-  // fuzz_checkpoint's input that makes libhdf5 1.10.8 free an invalid pointer (an unsealed file, as older ones are).
-  c.push_back({"CheckpointCrashingHdf5",
-               [](Inputs& in) {
-                 fs::create_directories(in.dir() / "in");
-                 fs::copy_file(kRoot / "fuzz/corpus/checkpoint/hdf5_free_in_link_table.h5", in.dir() / "in/crash.h5");
-                 return std::string("info in/crash.h5");
-               },
-               1, {"checkpoint in/crash.h5 is corrupt (the HDF5 library could not read it: "}});
-  // fuzz_checkpoint's slow input: the config string declares 4 GiB in a 16 KB file (refused before allocating).
-  c.push_back({"CheckpointHugeDeclaredString",
-               [](Inputs& in) {
-                 fs::create_directories(in.dir() / "in");
-                 fs::copy_file(kRoot / "fuzz/corpus/checkpoint/unsealed_config_string_4gib.h5", in.dir() / "in/huge.h5");
-                 return std::string("info in/huge.h5");
-               },
-               1, {"checkpoint in/huge.h5: dataset 'config' declares 1 element(s) of 4294967010 byte(s), more than a file of"}});
+  // `info` of a fuzz_checkpoint seed (unsealed files, as older checkpoints are), copied to in/AS.
+  auto info_of_seed = [](const std::string& seed, const std::string& as) {
+    return [seed, as](Inputs& in) {
+      fs::create_directories(in.dir() / "in");
+      fs::copy_file(kRoot / "fuzz/corpus/checkpoint" / seed, in.dir() / "in" / as);
+      return "info in/" + as;
+    };
+  };
+  // The input that makes libhdf5 1.10.8 free an invalid pointer.
+  c.push_back({"CheckpointCrashingHdf5", info_of_seed("hdf5_free_in_link_table.h5", "crash.h5"), 1,
+               {"checkpoint in/crash.h5 is corrupt (the HDF5 library could not read it: "}});
+  // The slow input: the config string declares 4 GiB in a 16 KB file (refused before allocating).
+  c.push_back({"CheckpointHugeDeclaredString", info_of_seed("unsealed_config_string_4gib.h5", "huge.h5"), 1,
+               {"checkpoint in/huge.h5: dataset 'config' declares 1 element(s) of 4294967010 byte(s), more than a file of"}});
   c.push_back({"CheckpointGarbage",
                [](Inputs& in) { in.write("in/junk.h5", "not an hdf5 file at all"); return "info in/junk.h5"; }, 1,
                {"in/junk.h5"}});
