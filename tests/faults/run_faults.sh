@@ -46,6 +46,18 @@ fingerprint() {
 # The steps of stats.jsonl, one a line.
 stat_steps() { sed -E 's/.*"step":([0-9]+).*/\1/' "$1"; }
 
+# The checkpoint temp files of folder $1, one a line.
+temp_files() { compgen -G "$1/checkpoints/.*.tmp.*" || true; }
+# Whether folder $1 holds a checkpoint temp file not listed in $2: one a kill left behind stays until the next run
+# removes it at its start, so only a new one shows a write in progress. Bash only, no fork: it polls a running write.
+new_temp_file() {
+  local f
+  for f in "$1"/checkpoints/.*.tmp.*; do
+    [ -e "$f" ] && [[ $'\n'"$2"$'\n' != *$'\n'"$f"$'\n'* ]] && return 0
+  done
+  return 1
+}
+
 # Random sleep in [0, max_ms) milliseconds.
 sleep_ms() {
   local ms=$(((RANDOM * 32768 + RANDOM) % $1))
@@ -65,13 +77,14 @@ run="$work/killed"
 landed=0 finished_early=0 mid_write=0
 # Until N kills have met a running process (a run that ends before its kill does not count), at most 3N tries.
 for ((i = 1; landed < kills && i <= 3 * kills; i++)); do
+  stale="$(temp_files "$run")"
   "$hf" train "$config" --out "$run" --resume auto --quiet >/dev/null 2>"$work/err" &
   pid=$!
   sleep_ms "$duration_ms"
   what="finished before its kill"
   if kill -KILL "$pid" 2>/dev/null; then landed=$((landed + 1)); what="kill $landed"; else finished_early=$((finished_early + 1)); fi
   wait "$pid" 2>/dev/null || true
-  compgen -G "$run/checkpoints/.*.tmp.*" >/dev/null && { mid_write=$((mid_write + 1)); what="$what, inside a write"; }
+  new_temp_file "$run" "$stale" && { mid_write=$((mid_write + 1)); what="$what, inside a write"; }
   # One line a try, with the time, so that a failure can be placed beside whatever else ran on the machine.
   echo "try $i $(date -u +%H:%M:%S.%N | cut -c1-12): $what"
   if [ -f "$run/checkpoints/latest.h5" ] && ! "$hf" info "$run/checkpoints/latest.h5" >/dev/null 2>"$work/info_err"; then
@@ -100,16 +113,17 @@ fi
 run="$work/write-killed"
 caught=0
 for ((i = 1; i <= write_kills; i++)); do
+  stale="$(temp_files "$run")"
   "$hf" train "$config" --out "$run" --resume auto --quiet >/dev/null 2>&1 &
   pid=$!
   got=0
   for ((t = 0; t < 200000; t++)); do
-    if compgen -G "$run/checkpoints/.ckpt-*.tmp.*" >/dev/null; then kill -KILL "$pid" 2>/dev/null && got=1; break; fi
+    if new_temp_file "$run" "$stale"; then kill -KILL "$pid" 2>/dev/null && got=1; break; fi
     kill -0 "$pid" 2>/dev/null || break
   done
   [ "$got" = 1 ] || kill -KILL "$pid" 2>/dev/null || true
   wait "$pid" 2>/dev/null || true
-  if [ "$got" = 1 ] && compgen -G "$run/checkpoints/.ckpt-*.tmp.*" >/dev/null; then caught=$((caught + 1)); fi
+  if [ "$got" = 1 ] && new_temp_file "$run" "$stale"; then caught=$((caught + 1)); fi
   echo "write kill $i $(date -u +%H:%M:%S.%N | cut -c1-12): $([ "$got" = 1 ] && echo "inside a write" || echo "no write met")"
   if [ -f "$run/checkpoints/latest.h5" ] && ! "$hf" info "$run/checkpoints/latest.h5" >/dev/null 2>"$work/info_err"; then
     fail "write kill $i left an unreadable latest.h5 ($(date -u +%H:%M:%S)): $(head -c 400 "$work/info_err")"
