@@ -81,6 +81,14 @@ std::string examples(const std::vector<std::string>& v) {
   return s;
 }
 
+// Why file `f`, named by the manifest, cannot be read ("" when it exists): a name the system cannot look up (a part
+// longer than it allows, found by fuzz_manifest, made std::filesystem throw) is a problem of the manifest too.
+std::string why_missing(const fs::path& f) {
+  std::error_code ec;
+  if (fs::exists(f, ec)) return "";
+  return ec ? " cannot be looked up (" + ec.message() + ")" : " does not exist";
+}
+
 void read_template(const fs::path& dir, const YAML::Node& t, ScanSet& set, Problems& p) {
   if (!t || !t.IsMap()) {
     p.add(t ? "'template' should be a mapping" : "missing key 'template'");
@@ -95,8 +103,8 @@ void read_template(const fs::path& dir, const YAML::Node& t, ScanSet& set, Probl
   if (auto m = scalar(t, "mesh", "template.mesh", p)) {
     files.mesh = *m;
     const fs::path f = dir / files.mesh;
-    if (!fs::exists(f)) {
-      p.add("template.mesh: file ", f.string(), " does not exist");
+    if (const std::string why = why_missing(f); !why.empty()) {
+      p.add("template.mesh: file ", f.string(), why);
     } else {
       try {
         tmpl.mesh = io::read_mesh(f);
@@ -117,8 +125,8 @@ void read_template(const fs::path& dir, const YAML::Node& t, ScanSet& set, Probl
     files.parts = *pp;
     const fs::path f = dir / files.parts;
     std::ifstream is(f);
-    if (!fs::exists(f) || !is) {
-      p.add("template.parts: file ", f.string(), " does not exist");
+    if (const std::string why = why_missing(f); !why.empty() || !is) {
+      p.add("template.parts: file ", f.string(), why.empty() ? " cannot be opened" : why);
     } else {
       std::vector<std::string> unknown;
       std::string line;
@@ -181,8 +189,8 @@ void read_template(const fs::path& dir, const YAML::Node& t, ScanSet& set, Probl
       }
       files.masks.emplace_back(n, *m);
       const fs::path f = dir / *m;
-      if (!fs::exists(f)) {
-        p.add("template.masks.", n, ": file ", f.string(), " does not exist");
+      if (const std::string why = why_missing(f); !why.empty()) {
+        p.add("template.masks.", n, ": file ", f.string(), why);
         all = false;
         continue;
       }
@@ -222,8 +230,8 @@ void read_template(const fs::path& dir, const YAML::Node& t, ScanSet& set, Probl
   if (auto b = scalar(t, "identity_basis", "template.identity_basis", p, false)) {
     files.identity_basis = *b;
     const fs::path f = dir / files.identity_basis;
-    if (!fs::exists(f)) {
-      p.add("template.identity_basis: file ", f.string(), " does not exist");
+    if (const std::string why = why_missing(f); !why.empty()) {
+      p.add("template.identity_basis: file ", f.string(), why);
     } else {
       try {
         Tensor basis = read_npy_f32(f);
@@ -343,8 +351,9 @@ ScanSet read_scan_set(const fs::path& dir, std::vector<std::string>* problems) {
   ScanSet set;
   set.root = dir;
   set.name = dir.filename().string();
-  if (!fs::exists(manifest)) {
-    p.add("no manifest.yaml in ", dir.string(), " (is it a scan-set folder?)");
+  if (const std::string why = why_missing(manifest); !why.empty()) {
+    if (why == " does not exist") p.add("no manifest.yaml in ", dir.string(), " (is it a scan-set folder?)");
+    else p.add(manifest.string(), why);
     return set;
   }
   YAML::Node root;

@@ -149,6 +149,19 @@ TEST_F(ScanSetTest, EveryProblemListedAtOnce) {
   test::expect_error([&] { read_scan_set(dir_); }, {"manifest.yaml", "format is 'something-else'"});
 }
 
+TEST_F(ScanSetTest, ANameTheSystemCannotLookUpIsAProblemNotAThrow) {
+  // fuzz_manifest: a 300-byte file name (the limit is 255) made std::filesystem::exists throw; it ended the program.
+  test::write_tiny_scan_set(dir_);
+  edit("mesh: template/mesh.obj", "mesh: template/" + std::string(300, 'x') + ".obj");
+  edit("parts: template/parts.txt", "parts: template/" + std::string(300, 'y') + ".txt");
+  std::vector<std::string> problems;
+  EXPECT_NO_THROW(read_scan_set(dir_, &problems));
+  const std::string text = all(problems);
+  for (const char* want : {"template.mesh: file ", "template.parts: file ", "cannot be looked up (File name too long)"})
+    EXPECT_NE(text.find(want), std::string::npos) << "missing '" << want << "' in:\n" << text;
+  test::expect_error([&] { read_scan_set(dir_); }, {"manifest.yaml", "template.mesh", "cannot be looked up"});
+}
+
 TEST_F(ScanSetTest, MissingKeysAreNamed) {
   set_manifest("format: headforge-scan-set\nsubjects:\n  - id: a\n");
   std::vector<std::string> problems;
