@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "framework/core/error.h"
+#include "framework/ops/shape.h"
 #include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
 
@@ -148,6 +149,30 @@ TEST_F(ImageIO, TiffRoundTrips) {
   const Tensor f = uniform(2, 3, 3, -1.0f, 4.0f, 8);
   write_image(path("b.tiff"), f, {.format = PixelFormat::float32});
   EXPECT_EQ(read_image(path("b.tiff")).to_vector<float>(), f.to_vector<float>());
+}
+
+TEST_F(ImageIO, ViewsAndImagesOfSeveralStripsWriteWhole) {
+  // 3 x 200 x 512 is more than one write strip (2^18 values, 170 rows here): every strip lands in its rows.
+  const Tensor img = quantised(3, 200, 512, 65535, 11);
+  write_image(path("tall.png"), img);
+  EXPECT_EQ(read_image(path("tall.png")).to_vector<float>(), img.to_vector<float>());
+  write_image(path("tall.exr"), img, {.format = PixelFormat::float32});
+  EXPECT_EQ(read_image(path("tall.exr")).to_vector<float>(), img.to_vector<float>());
+  // A strided view (every other row, transposed) is written as its contiguous copy is, in every format.
+  const Tensor view = permute(slice(img, 1, 0, 200, 2), {0, 2, 1});
+  ASSERT_FALSE(view.is_contiguous());
+  const Tensor copy = view.contiguous_copy();
+  for (const char* f : {"v.png", "v.tif", "v.exr", "v.jpg"}) {
+    SCOPED_TRACE(f);
+    const ImageWriteOptions o{.tensor = ColorEncoding::srgb, .file = ColorEncoding::srgb,
+                              .format = std::string(f) == "v.exr" ? PixelFormat::float32 : PixelFormat::automatic};
+    write_image(path(std::string("view_") + f), view, o);
+    write_image(path(std::string("copy_") + f), copy, o);
+    EXPECT_EQ(read_image(path(std::string("view_") + f)).to_vector<float>(),
+              read_image(path(std::string("copy_") + f)).to_vector<float>());
+  }
+  // The 8-bit sRGB file holds the copy's values quantised.
+  EXPECT_LT(max_abs_diff(read_image(path("view_v.png")), copy), 0.5 / 255 + 1e-6);
 }
 
 TEST_F(ImageIO, SrgbTransferMatchesTheFormula) {

@@ -149,21 +149,40 @@ fs::path temp_sibling(const fs::path& target) {
   return target.parent_path() / name;
 }
 
-// Checks a [C, H, W] floating tensor and returns it as float32 interleaved [H, W, C] (OIIO's layout).
-std::vector<float> to_interleaved(const Tensor& image, const char* op, int64_t& c, int64_t& h, int64_t& w) {
+// Values written a strip: 1 MiB of float32 (21 rows of a 4096-wide RGB map).
+constexpr int64_t kWriteStripValues = int64_t{1} << 18;
+
+// A float32 [C, H, W] tensor read where it lies, any strides (a view such as `maps upscale`'s crop is not copied).
+struct StridedImage {
+  Tensor t;  // keeps the storage alive
+  const float* base = nullptr;
+  int64_t sc = 0, sy = 0, sx = 0;
+  float at(int64_t k, int64_t y, int64_t x) const { return base[k * sc + y * sy + x * sx]; }
+};
+
+// Checks a [C, H, W] floating tensor (C in 1..4, not empty) and returns it as float32 without copying when it is.
+StridedImage strided_image(const Tensor& image, const char* op, int64_t& c, int64_t& h, int64_t& w) {
   HF_CHECK(image.defined(), op, ": undefined tensor");
   HF_CHECK(image.dim() == 3 && is_floating(image.dtype()), op, ": expected a float [C, H, W] image, got ",
            image.describe());
   c = image.size(0), h = image.size(1), w = image.size(2);
   HF_CHECK(c >= 1 && c <= 4 && h > 0 && w > 0, op, ": expected 1 to 4 channels and a non-empty image, got ",
            image.describe());
-  // float32 read in place (no double copy of the whole image: a 4096² RGB map is 400 MiB in doubles).
-  Tensor f = to_dtype(image.detach(), DType::f32);
-  if (!f.is_contiguous()) f = f.contiguous_copy();
-  const float* chw = f.data<float>();
+  StridedImage s;
+  s.t = to_dtype(image.detach(), DType::f32);  // float32 read in place; a float64 image is converted once
+  s.base = s.t.data<float>();
+  s.sc = s.t.strides()[0], s.sy = s.t.strides()[1], s.sx = s.t.strides()[2];
+  return s;
+}
+
+// Checks a [C, H, W] floating tensor and returns it as float32 interleaved [H, W, C] (OIIO's layout).
+std::vector<float> to_interleaved(const Tensor& image, const char* op, int64_t& c, int64_t& h, int64_t& w) {
+  const StridedImage s = strided_image(image, op, c, h, w);
   std::vector<float> hwc(static_cast<size_t>(c * h * w));
-  for (int64_t k = 0; k < c; ++k)
-    for (int64_t i = 0; i < h * w; ++i) hwc[static_cast<size_t>(i * c + k)] = chw[k * h * w + i];
+  size_t i = 0;
+  for (int64_t y = 0; y < h; ++y)
+    for (int64_t x = 0; x < w; ++x)
+      for (int64_t k = 0; k < c; ++k) hwc[i++] = s.at(k, y, x);
   return hwc;
 }
 
@@ -239,7 +258,7 @@ Tensor read_image(const fs::path& path, const ImageReadOptions& opt) {
 
 void write_image(const fs::path& path, const Tensor& image, const ImageWriteOptions& opt) {
   int64_t c = 0, h = 0, w = 0;
-  std::vector<float> hwc = to_interleaved(image, "write_image", c, h, w);
+  const StridedImage src = strided_image(image, "write_image", c, h, w);
   const std::string ext = lower_extension(path);
   const bool png = ext == ".png", jpeg = ext == ".jpg" || ext == ".jpeg", exr = ext == ".exr",
              tiff = ext == ".tif" || ext == ".tiff";
@@ -262,34 +281,18 @@ void write_image(const fs::path& path, const Tensor& image, const ImageWriteOpti
   const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   HF_CHECK(fs::is_directory(folder, ec), "write_image: ", quoted(path), ": the folder ", quoted(folder),
            " does not exist");
-  transcode_colour(hwc, c, opt.tensor, opt.file);
+  if (integer)  // before any file exists: a failed write leaves nothing
+    for (int64_t y = 0; y < h; ++y)
+      for (int64_t x = 0; x < w; ++x)
+        for (int64_t k = 0; k < c; ++k)
+          if (const float v = src.at(k, y, x); !std::isfinite(v))
+            HF_FAIL("write_image: ", quoted(path), ": non-finite value ", v, " at channel ", k, ", row ", y,
+                    ", column ", x, " (integer formats need values in [0,1])");
 
-  OIIO::TypeDesc stored = OIIO::TypeDesc::FLOAT;
-  std::vector<uint8_t> q8;
-  std::vector<uint16_t> q16;
-  const void* data = hwc.data();
-  OIIO::TypeDesc data_type = OIIO::TypeDesc::FLOAT;
-  if (integer) {
-    const double maxv = fmt == PixelFormat::uint8 ? 255.0 : 65535.0;
-    if (fmt == PixelFormat::uint8) q8.resize(hwc.size()); else q16.resize(hwc.size());
-    for (size_t i = 0; i < hwc.size(); ++i) {
-      const float v = hwc[i];
-      if (!std::isfinite(v)) {
-        const size_t px = i / static_cast<size_t>(c);
-        HF_FAIL("write_image: ", quoted(path), ": non-finite value ", v, " at channel ", i % static_cast<size_t>(c),
-                ", row ", px / static_cast<size_t>(w), ", column ", px % static_cast<size_t>(w),
-                " (integer formats need values in [0,1])");
-      }
-      // Clamp then round to nearest: the inverse of the reader's v / maxv up to half a step.
-      const double s = std::nearbyint(std::clamp(static_cast<double>(v), 0.0, 1.0) * maxv);
-      if (fmt == PixelFormat::uint8) q8[i] = static_cast<uint8_t>(s); else q16[i] = static_cast<uint16_t>(s);
-    }
-    stored = data_type = fmt == PixelFormat::uint8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16;
-    data = fmt == PixelFormat::uint8 ? static_cast<const void*>(q8.data()) : static_cast<const void*>(q16.data());
-  } else {
-    stored = fmt == PixelFormat::half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT;
-  }
-
+  const OIIO::TypeDesc stored = fmt == PixelFormat::uint8    ? OIIO::TypeDesc::UINT8
+                                : fmt == PixelFormat::uint16 ? OIIO::TypeDesc::UINT16
+                                : fmt == PixelFormat::half   ? OIIO::TypeDesc::HALF
+                                                             : OIIO::TypeDesc::FLOAT;
   OIIO::ImageSpec spec(static_cast<int>(w), static_cast<int>(h), static_cast<int>(c), stored);
   spec.attribute("oiio:UnassociatedAlpha", 1);  // our alpha is straight: the writer must not un-premultiply
   if (jpeg) spec.attribute("Compression", detail::concat("jpeg:", opt.jpeg_quality));
@@ -305,7 +308,37 @@ void write_image(const fs::path& path, const Tensor& image, const ImageWriteOpti
     auto out = OIIO::ImageOutput::create(tmp.string());
     if (!out) fail("no writer for this format (", one_line(OIIO::geterror()), ")");
     if (!out->open(tmp.string(), spec)) fail("cannot open for writing (", one_line(out->geterror()), ")");
-    if (!out->write_image(data_type, data)) fail("cannot write the pixels (", one_line(out->geterror()), ")");
+    // Strips of rows, each interleaved, transcoded and quantised from the tensor in place: the writer never holds a
+    // copy of the whole image (OIIO's PNG writer alone would copy all of it again to byte-swap 16-bit samples).
+    const int64_t rows = std::max<int64_t>(1, kWriteStripValues / (w * c));
+    std::vector<float> f32(static_cast<size_t>(std::min(rows, h) * w * c));
+    std::vector<uint16_t> q16(fmt == PixelFormat::uint16 ? f32.size() : 0);
+    std::vector<uint8_t> q8(fmt == PixelFormat::uint8 ? f32.size() : 0);
+    const double maxv = fmt == PixelFormat::uint8 ? 255.0 : 65535.0;
+    for (int64_t y0 = 0; y0 < h; y0 += rows) {
+      const int64_t y1 = std::min(h, y0 + rows);
+      size_t i = 0;
+      for (int64_t y = y0; y < y1; ++y)
+        for (int64_t x = 0; x < w; ++x)
+          for (int64_t k = 0; k < c; ++k, ++i) {
+            float v = src.at(k, y, x);
+            if (!is_alpha(k, c)) v = static_cast<float>(transcode(v, opt.tensor, opt.file));
+            f32[i] = v;
+          }
+      const void* data = f32.data();
+      OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
+      if (integer) {
+        // Clamp then round to nearest: the inverse of the reader's v / maxv up to half a step.
+        for (size_t j = 0; j < i; ++j) {
+          const double s = std::nearbyint(std::clamp(static_cast<double>(f32[j]), 0.0, 1.0) * maxv);
+          if (fmt == PixelFormat::uint8) q8[j] = static_cast<uint8_t>(s); else q16[j] = static_cast<uint16_t>(s);
+        }
+        type = stored;
+        data = fmt == PixelFormat::uint8 ? static_cast<const void*>(q8.data()) : static_cast<const void*>(q16.data());
+      }
+      if (!out->write_scanlines(static_cast<int>(y0), static_cast<int>(y1), 0, type, data))
+        fail("cannot write the pixels (", one_line(out->geterror()), ")");
+    }
     if (!out->close()) fail("cannot finish the file (", one_line(out->geterror()), ")");
   }
   fs::rename(tmp, path, ec);
