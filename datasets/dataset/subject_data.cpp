@@ -73,6 +73,13 @@ Tensor read_subject_map(const SubjectData& s, int64_t res, const std::string& na
   return contiguous(permute(select(row, 0, 0), {2, 0, 1}));  // stored channels last
 }
 
+double read_subject_texel_cm(const SubjectData& s, int64_t res) {
+  check_resolution(s, res);
+  const io::H5File f = io::H5File::open(s.file);
+  const std::string norm = "/normalisation/" + std::to_string(res);
+  return f.exists(norm) && f.has_attr(norm, "texel_cm") ? f.attr_double(norm, "texel_cm") : 0.0;
+}
+
 Tensor read_subject_mask(const SubjectData& s, int64_t res, const std::string& name) {
   check_resolution(s, res);
   const io::H5File f = io::H5File::open(s.file);

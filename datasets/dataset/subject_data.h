@@ -33,6 +33,9 @@ SubjectData read_subject(const std::filesystem::path& file, const std::string& i
 // the dataset path when the resolution or the map is missing.
 Tensor read_subject_map(const SubjectData& s, int64_t res, const std::string& name);
 
+// The texel length (cm) of the subject's maps at `res` (/normalisation/<R>@texel_cm); 0 when the dataset records none.
+double read_subject_texel_cm(const SubjectData& s, int64_t res);
+
 // The dataset's mask `name` (skin, lips, eyes, brows, beard) at `res`, uint8 [R, R] 0/1.
 Tensor read_subject_mask(const SubjectData& s, int64_t res, const std::string& name);
 

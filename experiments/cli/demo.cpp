@@ -271,17 +271,19 @@ void run_demo(const DemoOptions& o) {
   figure(heads[1], "before");
   figure(edited, "after");
   if (!lps.empty()) {
+    const int64_t real_res = io::probe_image(real_head / "maps" / "reflectance_C.png").width;
     html << "<h2>The paper's own use case: a real scan's beard erased</h2>\n<p>The Lee Perry-Smith scan (real data), "
-         << "prepared at " << o.res << "&sup2;, made a head folder with <code>generate --subject</code>; its detail map H "
-         << "set to the surrounding skin's level inside the beard mask (<code>edit --erase-mask</code>, the mask from 3D "
-         << "positions), and C, S, displacement and N re-derived by the networks' differences.</p>\n";
+         << "prepared at " << o.res << "&sup2;, made a head folder with <code>generate --subject</code> (C, S and the "
+         << "displacement upscaled to " << real_res << "&sup2; by the pipeline's super-resolution, N recomputed); its "
+         << "detail map H set to the surrounding skin's level inside the beard mask (<code>edit --erase-mask</code>, the "
+         << "mask from 3D positions), and C, S, displacement and N re-derived by the networks' differences.</p>\n";
     figure(real_head, "real scan, before");
     figure(real_edit, "beard erased");
     for (const auto& [d, caption] : {std::pair{real_head, "before, three-quarter"}, std::pair{real_edit, "after"}})
       html << "<figure style='display:inline-block'><img src='" << (fs::relative(d, out) / "three_quarter.png").string()
            << "' width=256><figcaption>" << caption << "</figcaption></figure>\n";
-    html << "<p><small>" << html_escape(attribution) << " Changed: resampled to " << o.res << "&sup2;, re-lit, and "
-         << "its beard erased by headforge.</small></p>\n";
+    html << "<p><small>" << html_escape(attribution) << " Changed: resampled to " << o.res << "&sup2;, upscaled to "
+         << real_res << "&sup2;, re-lit, and its beard erased by headforge.</small></p>\n";
   }
   train::write_file_atomic(out / "index.html", html.str());
 

@@ -38,33 +38,31 @@ Tensor beard_mask(const data::SubjectData& s, int64_t R) {
 
 void write_subject_head(const SubjectHeadOptions& o) {
   const std::unique_ptr<pipeline::HeadPipeline> pipe = pipeline::HeadPipeline::open(o.pipeline);
-  if (o.texture_res > 0) pipe->check_texture_res(o.texture_res);
+  // --texture-res as for a generated head: by default the pipeline's highest, any it writes, else an error listing them.
+  const int64_t texture_res = o.texture_res > 0 ? o.texture_res : pipe->output_resolutions().back();
+  pipe->check_texture_res(texture_res);
   const data::SubjectData s = data::read_subject(o.subject, o.id);
-  // The maps come as prepared, at the texture resolution: the pipeline's super-resolution does not take a subject's
-  // maps up to it (yet), so it is one the pipeline writes and the dataset holds (by default the highest such).
-  const std::vector<int64_t> writes = pipe->output_resolutions();
-  int64_t texture_res = o.texture_res;
-  if (texture_res <= 0)
-    for (int64_t r : writes)
-      if (has(s.resolutions, r)) texture_res = r;
-  std::vector<std::string> have, can;
-  for (int64_t r : s.resolutions) have.push_back(std::to_string(r));
-  for (int64_t r : writes) can.push_back(std::to_string(r));
-  HF_CHECK(texture_res > 0 && has(s.resolutions, texture_res), "--subject '", o.subject, "': the dataset has maps at ",
-           join(have, ", "), ", the pipeline writes ", join(can, ", "),
-           o.texture_res > 0 ? "; --texture-res " + std::to_string(o.texture_res) + " needs" : "; a head needs",
-           " maps at a resolution of both (prepare the dataset with --res ", o.texture_res > 0 ? o.texture_res : writes.back(), ")");
+  // The maps at the dataset's resolution: the highest at or below the texture resolution (else its lowest), then C,
+  // S and the displacement through the pipeline's SR chain as a generated head's (N from the upscaled displacement).
+  int64_t source_res = s.resolutions.front();
+  for (int64_t r : s.resolutions)
+    if (r <= texture_res) source_res = r;
   // M, H and A at G's resolution, as a generated head has them, when the dataset has it (G_C upsamples them).
   const int64_t res_G = pipe->file().res_G;
-  const int64_t R = res_G > 0 && res_G < texture_res && has(s.resolutions, res_G) ? res_G : texture_res;
+  const int64_t R = res_G > 0 && has(s.resolutions, res_G) ? res_G : source_res;
   pipeline::HeadMaps m;
   m.melanin_M = data::read_subject_map(s, R, "M");
   m.detail_H = data::read_subject_map(s, R, "H");
   m.derived.color_A = clamp(data::read_subject_map(s, R, "A"), 0.0, 1.0);  // a PCA projection: not clipped as stored
-  m.derived.reflectance_C = data::read_subject_map(s, texture_res, "C");
-  m.derived.specular_S = data::read_subject_map(s, texture_res, "S");
-  m.derived.displacement = data::read_subject_map(s, texture_res, "displacement");
-  m.derived.normal_N = data::read_subject_map(s, texture_res, "N");
+  m.derived.reflectance_C = data::read_subject_map(s, source_res, "C");
+  m.derived.specular_S = data::read_subject_map(s, source_res, "S");
+  m.derived.displacement = data::read_subject_map(s, source_res, "displacement");
+  m.derived.normal_N = data::read_subject_map(s, source_res, "N");  // the scan's own where no SR runs
+  if (source_res != texture_res) {
+    const double texel = data::read_subject_texel_cm(s, source_res);  // the subject's atlas, not G_En's template
+    pipe->upscale_maps(m.derived, texture_res,
+                       texel * static_cast<double>(source_res) / static_cast<double>(texture_res));
+  }
   const Tensor beard = beard_mask(s, R);
 
   pipeline::HeadRecord r;
@@ -88,8 +86,9 @@ void write_subject_head(const SubjectHeadOptions& o) {
     pipeline::write_head_record(tmp, r);
     write_head_views(tmp);
   });
-  std::cerr << "headforge: wrote " << o.out << " from subject '" << o.id << "' of " << o.subject << " (" << R << "^2 M, H, A; "
-            << texture_res << "^2 C, S, displacement, N)\n";
+  std::cerr << "headforge: wrote " << o.out << " from subject '" << o.id << "' of " << o.subject << " (" << R
+            << "^2 M, H, A; " << texture_res << "^2 C, S, displacement, N"
+            << (source_res != texture_res ? " from its " + std::to_string(source_res) + "^2 maps by SR" : "") << ")\n";
 }
 
 }  // namespace hf::cli

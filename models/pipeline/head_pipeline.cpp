@@ -155,8 +155,9 @@ Tensor HeadPipeline::displacement_map(const Tensor& reflectance) const {
   return first_of(pix2pix::tiled_apply(x, patch, patch / 4, [&](const Tensor& t) { return g.translate_as_is(t); }));
 }
 
-Tensor HeadPipeline::normal_map(const Tensor& displacement) const {
+Tensor HeadPipeline::normal_map(const Tensor& displacement, double texel_cm) const {
   check_map(displacement, 1, "normals: the displacement");
+  if (texel_cm > 0) return data::spectral_normals(displacement, texel_cm);
   const pix2pix::TranslatorTask& t = translator("displacement").task();
   HF_CHECK(t.texel_cm > 0 && t.res > 0, "pipeline '", path_.string(), "': the displacement translator records no texel "
            "length");
@@ -164,14 +165,13 @@ Tensor HeadPipeline::normal_map(const Tensor& displacement) const {
   return data::spectral_normals(displacement, texel);
 }
 
-void HeadPipeline::derive_from_reflectance(const Tensor& reflectance, int64_t texture_res, DerivedMaps& out) const {
-  auto& t = out.seconds;
-  const Tensor S = timed(t, "G_Es", [&] { return specular_map(reflectance); });
-  const Tensor D = timed(t, "G_En", [&] { return displacement_map(reflectance); });
-  out.reflectance_C = timed(t, "SR C", [&] { return upscale("C", reflectance, texture_res); });
-  out.specular_S = timed(t, "SR S", [&] { return upscale("S", S, texture_res); });
-  out.displacement = timed(t, "SR displacement", [&] { return upscale("displacement", D, texture_res); });
-  out.normal_N = timed(t, "normals", [&] { return normal_map(out.displacement); });
+void HeadPipeline::upscale_maps(DerivedMaps& m, int64_t texture_res, double texel_cm) const {
+  check_texture_res(texture_res);
+  auto& t = m.seconds;
+  m.reflectance_C = timed(t, "SR C", [&] { return upscale("C", m.reflectance_C, texture_res); });
+  m.specular_S = timed(t, "SR S", [&] { return upscale("S", m.specular_S, texture_res); });
+  m.displacement = timed(t, "SR displacement", [&] { return upscale("displacement", m.displacement, texture_res); });
+  m.normal_N = timed(t, "normals", [&] { return normal_map(m.displacement, texel_cm); });
 }
 
 void HeadPipeline::check_texture_res(int64_t texture_res) const {
@@ -187,8 +187,10 @@ DerivedMaps HeadPipeline::derive(const Tensor& melanin_map, const Tensor& detail
   check_texture_res(texture_res);
   DerivedMaps out;
   out.color_A = timed(out.seconds, "G_A", [&] { return color_map(melanin_map, skin_tone_alpha); });
-  const Tensor C = timed(out.seconds, "G_C", [&] { return reflectance_map(out.color_A, detail_map); });
-  derive_from_reflectance(C, texture_res, out);
+  out.reflectance_C = timed(out.seconds, "G_C", [&] { return reflectance_map(out.color_A, detail_map); });
+  out.specular_S = timed(out.seconds, "G_Es", [&] { return specular_map(out.reflectance_C); });
+  out.displacement = timed(out.seconds, "G_En", [&] { return displacement_map(out.reflectance_C); });
+  upscale_maps(out, texture_res);
   return out;
 }
 

@@ -56,8 +56,8 @@ class HeadPipeline {
   Tensor reflectance_map(const Tensor& color_map, const Tensor& detail_map) const;
   Tensor specular_map(const Tensor& reflectance) const;      // G_Es: C -> S [1, R, R]
   Tensor displacement_map(const Tensor& reflectance) const;  // G_En: C -> displacement [1, R, R] (cm)
-  // N [3, R, R] of a displacement [1, R, R] whose texels span G_En's texel length scaled to R.
-  Tensor normal_map(const Tensor& displacement) const;
+  // N [3, R, R] of a displacement [1, R, R] whose texels span `texel_cm` (0: G_En's texel length scaled to R).
+  Tensor normal_map(const Tensor& displacement, double texel_cm = 0) const;
 
   // The SR chain on one of superres_map_names() (values in the map's units, [C, r, r]) up to `texture_res`: each
   // level below or at it whose resolution the map has not reached runs the level's network for the map, the map
@@ -65,6 +65,11 @@ class HeadPipeline {
   // a map already at a level's resolution skips it. C and S are clamped to [0, 1]. At G_C's resolution no network
   // runs and the map is only resampled to it when another size (the paper's G_En writes 1024²).
   Tensor upscale(const std::string& map, const Tensor& x, int64_t texture_res) const;
+
+  // C, S and the displacement of `maps` (each at any resolution) through upscale() to `texture_res`, then N from the
+  // upscaled displacement (normal_map with `texel_cm`, its texel length at texture_res; 0: G_En's): the last steps of
+  // derive(), and what a prepared subject's maps go through (generate --subject). A stays as it is.
+  void upscale_maps(DerivedMaps& maps, int64_t texture_res, double texel_cm = 0) const;
 
   // Everything after M and H; `texture_res` one of output_resolutions() (hf::Error listing them otherwise).
   DerivedMaps derive(const Tensor& melanin_map, const Tensor& detail_map, double skin_tone_alpha,
@@ -80,8 +85,6 @@ class HeadPipeline {
  private:
   HeadPipeline() = default;
   const pix2pix::TranslatorModel& translator(const std::string& stage) const;
-  // S, displacement and N from G_C's C, every map then brought to texture_res.
-  void derive_from_reflectance(const Tensor& reflectance, int64_t texture_res, DerivedMaps& out) const;
 
   std::filesystem::path path_;
   PipelineFile file_;

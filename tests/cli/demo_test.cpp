@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "framework/io/image/image.h"
 #include "tests/support/cli_run.h"
 #include "tests/support/op_check.h"
 #include "tests/support/temp_dir.h"
@@ -37,6 +38,11 @@ TEST_F(DemoCli, RunsTheWholeWorkflow) {
       EXPECT_TRUE(std::filesystem::exists(dir_ / f)) << f;
     EXPECT_NE(html.find("Lee Perry-Smith is licensed under a Creative Commons Attribution 3.0"), std::string::npos);
     EXPECT_NE(test::slurp(dir_ / "out/real_scan/head_no_beard/head.yaml").find("triplegangers"), std::string::npos);
+    // Prepared at the demo's 64^2, its C brought to the pipeline's 256^2 by SR (H stays at G's 64^2), edit too.
+    for (const char* h : {"out/real_scan/head", "out/real_scan/head_no_beard"}) {
+      EXPECT_EQ(io::probe_image(dir_ / h / "maps/reflectance_C.png").width, 256) << h;
+      EXPECT_EQ(io::probe_image(dir_ / h / "maps/detail_H.png").width, 64) << h;
+    }
   }
   // A non-empty folder the demo did not make is refused, and left as it was.
   std::filesystem::create_directories(dir_ / "mine");

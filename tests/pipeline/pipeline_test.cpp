@@ -365,32 +365,65 @@ TEST_F(PipelineTest, SubjectOfADatasetOnAnyTemplateBecomesAHeadFolder) {
   EXPECT_EQ(mesh.faces, s.mesh.faces);
   for (size_t v = 0; v < mesh.positions.size(); v += 7)
     for (int d = 0; d < 3; ++d) EXPECT_NEAR(mesh.positions[v][d], s.mesh.positions[v][d], 1e-4);
-  // The maps as prepared (16-bit PNG and float EXR round trips).
+  // By default at the pipeline's highest resolution, as a generated head: M, H and A as prepared at 32^2; C, S and
+  // the displacement brought from the dataset's 32^2 to 128^2 by the pipeline's SR chain, N recomputed from the
+  // upscaled displacement with the subject's own texel length (16-bit PNG and float EXR round trips).
   const pipeline::HeadMaps m = pipeline::read_head_maps(head);
-  EXPECT_LT(max(abs(m.derived.reflectance_C - data::read_subject_map(s, 32, "C"))).item(), 1e-4);
   EXPECT_LT(max(abs(m.detail_H - data::read_subject_map(s, 32, "H"))).item(), 1e-4);
   EXPECT_LT(max(abs(m.melanin_M - data::read_subject_map(s, 32, "M"))).item(), 1e-6);
-  EXPECT_LT(max(abs(m.derived.displacement - data::read_subject_map(s, 32, "displacement"))).item(), 1e-6);
-  EXPECT_LT(max(abs(m.derived.normal_N - data::read_subject_map(s, 32, "N"))).item(), 1e-4);
+  const auto pipe = pipeline::HeadPipeline::open(suite_ / "pipe");
+  const Tensor C = pipe->upscale("C", data::read_subject_map(s, 32, "C"), 128);
+  const Tensor D = pipe->upscale("displacement", data::read_subject_map(s, 32, "displacement"), 128);
+  ASSERT_EQ(m.derived.reflectance_C.shape(), (Shape{3, 128, 128}));
+  EXPECT_LT(max(abs(m.derived.reflectance_C - C)).item(), 1e-4);
+  EXPECT_LT(max(abs(m.derived.specular_S - pipe->upscale("S", data::read_subject_map(s, 32, "S"), 128))).item(), 1e-4);
+  EXPECT_LT(max(abs(m.derived.displacement - D)).item(), 1e-6);
+  const double texel = data::read_subject_texel_cm(s, 32) * 32 / 128;
+  ASSERT_GT(texel, 0);
+  EXPECT_LT(max(abs(m.derived.normal_N - pipe->normal_map(D, texel))).item(), 1e-4);
   const pipeline::HeadRecord rec = pipeline::read_head_record(head);
   EXPECT_EQ(rec.source, "subject");
   EXPECT_EQ(rec.subject, "s1001");
   EXPECT_EQ(rec.dataset, fs::absolute(data).lexically_normal().string());
   EXPECT_EQ(rec.template_hash, data::template_hash(s.tmpl));
-  EXPECT_EQ(rec.texture_res, 32);
+  EXPECT_EQ(rec.texture_res, 128);
   EXPECT_EQ(rec.attribution, "tiny test set, CC0");
   EXPECT_EQ(glb_copyright(head / "head.glb"), "tiny test set, CC0");
-  // retone and edit work on it and carry the attribution; retone keeps mesh, M and H bit for bit.
+  // At a resolution the dataset holds no SR runs: every map as prepared, the scan's own N.
+  const fs::path low = dir_ / "low";
+  ASSERT_EQ(subject_head(suite_, data, "s1001", low, "--texture-res 32").code, 0);
+  const pipeline::HeadMaps l = pipeline::read_head_maps(low);
+  EXPECT_LT(max(abs(l.derived.reflectance_C - data::read_subject_map(s, 32, "C"))).item(), 1e-4);
+  EXPECT_LT(max(abs(l.derived.displacement - data::read_subject_map(s, 32, "displacement"))).item(), 1e-6);
+  EXPECT_LT(max(abs(l.derived.normal_N - data::read_subject_map(s, 32, "N"))).item(), 1e-4);
+  EXPECT_EQ(bytes_of(head / "maps/detail_H.png"), bytes_of(low / "maps/detail_H.png"));
+  // retone and edit work on it and carry the attribution; retone keeps mesh, M and H bit for bit, through SR.
   ASSERT_EQ(headforge("retone '" + head.string() + "' --alpha 2 --out '" + (dir_ / "dark").string() + "'").code, 0);
   for (const char* f : {"mesh.obj", "maps/melanin_M.exr", "maps/detail_H.png", "masks/beard.png"})
     EXPECT_EQ(bytes_of(head / f), bytes_of(dir_ / "dark" / f)) << f;
+  EXPECT_EQ(io::probe_image(dir_ / "dark/maps/reflectance_C.png").width, 128);
   EXPECT_EQ(pipeline::read_head_record(dir_ / "dark").attribution, "tiny test set, CC0");
   EXPECT_EQ(pipeline::read_head_record(dir_ / "dark").subject, "s1001");
-  const test::CliResult e = headforge("edit '" + head.string() + "' --erase-mask '" + (head / "masks/beard.png").string() +
-                                      "' --out '" + (dir_ / "erased").string() + "'");
+  // An edit of H at the output resolution: C' = C + SR(G_C(A, H')) - SR(G_C(A, H)), the head's C (upscaled from the
+  // scan's) kept where the edit does not reach.
+  std::vector<float> h = m.detail_H.to_vector<float>();
+  for (int y = 12; y < 20; ++y)
+    for (int x = 12; x < 20; ++x) h[y * 32 + x] = 0.9f;
+  io::write_image(dir_ / "painted.png", Tensor::from_vector<float>(h, {1, 32, 32}), {.format = io::PixelFormat::uint16});
+  const Tensor H1 = io::read_image(dir_ / "painted.png");  // H' as edit reads it
+  const test::CliResult e = headforge("edit '" + head.string() + "' --detail-map '" + (dir_ / "painted.png").string() +
+                                      "' --out '" + (dir_ / "edited").string() + "'");
   ASSERT_EQ(e.code, 0) << e.err;
-  EXPECT_EQ(glb_copyright(dir_ / "erased" / "head.glb"), "tiny test set, CC0");
-  ASSERT_EQ(headforge("export '" + (dir_ / "erased").string() + "' --format gltf --out '" + (dir_ / "e.glb").string() + "'").code, 0);
+  const Tensor& A = m.derived.color_A;
+  const Tensor expected = clamp(m.derived.reflectance_C + (pipe->upscale("C", pipe->reflectance_map(A, H1), 128) -
+                                                         pipe->upscale("C", pipe->reflectance_map(A, m.detail_H), 128)),
+                                0.0, 1.0);
+  const Tensor C1 = pipeline::read_head_maps(dir_ / "edited").derived.reflectance_C;
+  EXPECT_GT(max(abs(C1 - m.derived.reflectance_C)).item(), 1e-3);
+  EXPECT_LT(max(abs(C1 - expected)).item(), 1e-4);
+  EXPECT_EQ(glb_copyright(dir_ / "edited" / "head.glb"), "tiny test set, CC0");
+  ASSERT_EQ(headforge("export '" + (dir_ / "edited").string() + "' --format gltf --out '" + (dir_ / "e.glb").string() +
+                      "'").code, 0);
   EXPECT_EQ(glb_copyright(dir_ / "e.glb"), "tiny test set, CC0");
 }
 
@@ -414,31 +447,25 @@ TEST_F(PipelineTest, BadSubjectsAreNamed) {
   EXPECT_EQ(no_maps.code, 1);
   EXPECT_NE(no_maps.err.find("empty.h5"), std::string::npos) << no_maps.err;
   EXPECT_NE(no_maps.err.find("no maps"), std::string::npos) << no_maps.err;
-  // A texture resolution the dataset does not hold is named with those it has.
+  // A texture resolution the pipeline cannot write is named with those it can, as for a generated head.
   const test::CliResult res = headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --subject '" +
                                         (suite_ / "data.h5").string() + "' --id s1000 --texture-res 64 --out '" +
                                         (dir_ / "d").string() + "'");
   EXPECT_EQ(res.code, 1);
   EXPECT_NE(res.err.find("--texture-res 64"), std::string::npos) << res.err;
-  // A dataset with maps at none of the pipeline's resolutions is named with both.
-  data::PrepareOptions po;
-  po.resolutions = {64};
-  po.progress = false;
-  data::prepare_dataset(suite_ / "other_scans", dir_ / "at64.h5", po);
-  const test::CliResult at64 = subject_head(suite_, dir_ / "at64.h5", "s1000", dir_ / "h");
-  EXPECT_EQ(at64.code, 1);
-  EXPECT_NE(at64.err.find("the dataset has maps at 64, the pipeline writes 32"), std::string::npos) << at64.err;
+  EXPECT_NE(res.err.find("writes maps at 32, 128"), std::string::npos) << res.err;
   // Usage errors: --subject without --id (or --id alone), --subject with a flag of the generators.
   EXPECT_EQ(headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --subject '" + data.string() +
                       "' --out '" + (dir_ / "e").string() + "'").code, 2);
   EXPECT_EQ(headforge("generate --pipeline '" + (suite_ / "pipe").string() + "' --id s1000 --out '" +
                       (dir_ / "f").string() + "'").code, 2);
   EXPECT_EQ(subject_head(suite_, data, "s1000", dir_ / "g", "--count 2").code, 2);
-  for (const char* d : {"b", "c", "d", "e", "f", "g", "h"}) EXPECT_FALSE(fs::exists(dir_ / d)) << d;
+  for (const char* d : {"b", "c", "d", "e", "f", "g"}) EXPECT_FALSE(fs::exists(dir_ / d)) << d;
 }
 
-// The paper's own use case on the real scan (../shared, CC BY 3.0): import, prepare at 32^2, its head folder, the
-// beard erased from H; the rest of the scan's maps keep their texels away from the beard.
+// The paper's own use case on the real scan (../shared, CC BY 3.0): import, prepare at 32^2, its head folder (C, S and
+// the displacement upscaled to 128^2 by the pipeline's SR), the beard erased from H; the rest of the maps keep their
+// texels away from the beard.
 TEST_F(PipelineTest, RealScanBeardIsErasedAndItsAttributionTravels) {
   HF_REQUIRE_SHARED(shared);
   const std::string attribution = test::lee_perry_smith_licence(shared);
@@ -471,21 +498,23 @@ TEST_F(PipelineTest, RealScanBeardIsErasedAndItsAttributionTravels) {
   for (size_t i = 0; i < mask.size(); ++i)
     if (mask[i] > 0.5f) lo = std::min(lo, h[i]), hi = std::max(hi, h[i]);
   EXPECT_LT(hi - lo, 1e-3);  // one level inside the mask
-  // C changed; N away from the beard (beyond G_C's reach) keeps the scan's own normals.
+  // C (upscaled by SR from the scan's 32^2 to the pipeline's 128^2, as the edit's difference) changed; N away from
+  // the beard (beyond G_C's and SR's reach) keeps the head's normals.
+  ASSERT_EQ(b.derived.reflectance_C.size(1), 128);
   EXPECT_GT(max(abs(a.derived.reflectance_C - b.derived.reflectance_C)).item(), 1e-4);
   const std::vector<float> n0 = a.derived.normal_N.to_vector<float>(), n1 = b.derived.normal_N.to_vector<float>();
   const std::vector<float> c0 = a.derived.reflectance_C.to_vector<float>(), c1 = b.derived.reflectance_C.to_vector<float>();
   double near = 0, total = 0, far_n = 0;
-  for (int y = 0; y < 32; ++y)
-    for (int x = 0; x < 32; ++x) {
-      bool close = false;
+  for (int y = 0; y < 128; ++y)
+    for (int x = 0; x < 128; ++x) {
+      bool close = false;  // within 4 texels of the 32^2 mask
       for (int dy = -4; dy <= 4; ++dy)
         for (int dx = -4; dx <= 4; ++dx) {
-          const int yy = y + dy, xx = x + dx;
+          const int yy = y / 4 + dy, xx = x / 4 + dx;
           close = close || (yy >= 0 && yy < 32 && xx >= 0 && xx < 32 && mask[yy * 32 + xx] > 0.5f);
         }
       for (int c = 0; c < 3; ++c) {
-        const size_t i = static_cast<size_t>(c * 1024 + y * 32 + x);
+        const size_t i = static_cast<size_t>(c * 128 * 128 + y * 128 + x);
         total += std::abs(c1[i] - c0[i]);
         if (close) near += std::abs(c1[i] - c0[i]);
         else far_n = std::max<double>(far_n, std::abs(n1[i] - n0[i]));
