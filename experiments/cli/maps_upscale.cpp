@@ -89,7 +89,7 @@ void run_upscale(const UpscaleOptions& o) {
   const int64_t colour = alpha ? C - 1 : C;
   HF_CHECK(colour == net_c, "--in '", o.in, "' has ", colour, " colour channel", colour == 1 ? "" : "s",
            alpha ? " and alpha" : "", ", but the network '", o.weights.front(), "' takes ", net_c);
-  Tensor out = run_chain(nets, slice(img, 0, 0, colour).contiguous_copy(), o, o.in);
+  Tensor out = run_chain(nets, colour == C ? img : slice(img, 0, 0, colour).contiguous_copy(), o, o.in);
   if (alpha) {
     const Tensor a = slice(img, 0, C - 1, C).contiguous_copy();
     Tensor up = run_chain(nets, net_c == 1 ? a : expand_copy(a, net_c, 0), o, "alpha of " + o.in);

@@ -7,6 +7,10 @@
 #include <thread>
 #include <vector>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include "framework/autograd/grad_mode.h"
 #include "framework/core/error.h"
 #include "framework/core/threads.h"
@@ -24,7 +28,7 @@ Tensor tiled_upscale(const pix2pix::ImageTranslator& G, const Tensor& x, const T
   const int64_t N = x.size(0), H = x.size(2), W = x.size(3), s = G.scale(), m = G.size_multiple();
   HF_CHECK(H % m == 0 && W % m == 0, "upscale: the image (", W, "x", H, ") must have sides that are multiples of ",
            m, " for this network");
-  const Tensor xin = to_dtype(x, DType::f32).contiguous_copy();
+  const Tensor xin = contiguous(to_dtype(x, DType::f32));  // read where it lies when it is float32 already
   int64_t tile = opt.tile == 0 ? std::max(H, W) : (opt.tile + m - 1) / m * m;
   const int64_t pad = (opt.pad + m - 1) / m * m;  // padded tiles stay multiples of the network's size multiple
   const int64_t ty = (H + tile - 1) / tile, tx = (W + tile - 1) / tile;
@@ -58,6 +62,11 @@ Tensor tiled_upscale(const pix2pix::ImageTranslator& G, const Tensor& x, const T
       std::lock_guard<std::mutex> lock(error_mutex);
       if (error.empty()) error = e.what();
     }
+#ifdef __GLIBC__
+    // The tile's tensors are freed by now; glibc keeps freed memory in the thread's arena (tiles of several MiB
+    // fragment it), which at 4096² grew the process by hundreds of MiB: give the free pages back after every tile.
+    malloc_trim(0);
+#endif
     const int64_t d = ++done;
     if (progress && std::this_thread::get_id() == caller) progress(d, total);
   });
