@@ -71,6 +71,8 @@ if [ "$WHAT" = speed ] || [ "$WHAT" = all ]; then
   for size in 256 1024; do
     [ -f in$size.png ] || oiiotool --pattern noise:type=uniform:min=0:max=1 ${size}x$size 3 -d uint16 -o in$size.png
   done
+  timed mem_srvgg_256 "$H" maps upscale --weights srvgg.h5 --in in256.png --out out_srvgg_256.png --tile $TILE \
+    --tile-pad $PAD
   timed mem_rrdbnet_256 "$H" maps upscale --weights rrdbnet.h5 --in in256.png --out out_rrdbnet_256.png --tile $TILE \
     --tile-pad $PAD
   timed mem_srvgg_1024 "$H" maps upscale --weights srvgg.h5 --in in1024.png --out out_srvgg_1024.png --tile $TILE \
