@@ -274,9 +274,10 @@ void run_demo(const DemoOptions& o) {
     const int64_t real_res = io::probe_image(real_head / "maps" / "reflectance_C.png").width;
     html << "<h2>The paper's own use case: a real scan's beard erased</h2>\n<p>The Lee Perry-Smith scan (real data), "
          << "prepared at " << o.res << "&sup2;, made a head folder with <code>generate --subject</code> (C, S and the "
-         << "displacement upscaled to " << real_res << "&sup2; by the pipeline's super-resolution, N recomputed); its "
-         << "detail map H set to the surrounding skin's level inside the beard mask (<code>edit --erase-mask</code>, the "
-         << "mask from 3D positions), and C, S, displacement and N re-derived by the networks' differences.</p>\n";
+         << "displacement upscaled to " << real_res << "&sup2; by the pipeline's super-resolution, N recomputed); "
+         << "its detail map H set to the surrounding skin's level inside the beard mask (<code>edit --erase-mask"
+         << "</code>, the mask from 3D positions), and C, S, displacement and N re-derived by the networks' "
+         << "differences.</p>\n";
     figure(real_head, "real scan, before");
     figure(real_edit, "beard erased");
     for (const auto& [d, caption] : {std::pair{real_head, "before, three-quarter"}, std::pair{real_edit, "after"}})

@@ -312,7 +312,8 @@ void register_generate(CLI::App& app) {
   auto subject = std::make_shared<SubjectHeadOptions>();
   auto* from_subject = sub->add_option("--subject", subject->subject,
                   "With --pipeline: a prepared dataset (headforge prepare) whose subject --id becomes the head, in place "
-                  "of the generators (its mesh and maps as prepared; any template)");
+                  "of the generators (its mesh and maps; C, S and displacement upscaled by the pipeline's SR to "
+                  "--texture-res; any template)");
   auto* id = sub->add_option("--id", subject->id, "With --subject: the subject's id in the dataset");
   from_subject->needs(pipe)->needs(id);
   id->needs(from_subject);

@@ -38,7 +38,7 @@ Tensor beard_mask(const data::SubjectData& s, int64_t R) {
 
 void write_subject_head(const SubjectHeadOptions& o) {
   const std::unique_ptr<pipeline::HeadPipeline> pipe = pipeline::HeadPipeline::open(o.pipeline);
-  // --texture-res as for a generated head: by default the pipeline's highest, any it writes, else an error listing them.
+  // --texture-res as for a generated head: by default the pipeline's highest; one it cannot write is an error.
   const int64_t texture_res = o.texture_res > 0 ? o.texture_res : pipe->output_resolutions().back();
   pipe->check_texture_res(texture_res);
   const data::SubjectData s = data::read_subject(o.subject, o.id);

@@ -409,7 +409,8 @@ TEST_F(PipelineTest, SubjectOfADatasetOnAnyTemplateBecomesAHeadFolder) {
   std::vector<float> h = m.detail_H.to_vector<float>();
   for (int y = 12; y < 20; ++y)
     for (int x = 12; x < 20; ++x) h[y * 32 + x] = 0.9f;
-  io::write_image(dir_ / "painted.png", Tensor::from_vector<float>(h, {1, 32, 32}), {.format = io::PixelFormat::uint16});
+  io::write_image(dir_ / "painted.png", Tensor::from_vector<float>(h, {1, 32, 32}),
+                  {.format = io::PixelFormat::uint16});
   const Tensor H1 = io::read_image(dir_ / "painted.png");  // H' as edit reads it
   const test::CliResult e = headforge("edit '" + head.string() + "' --detail-map '" + (dir_ / "painted.png").string() +
                                       "' --out '" + (dir_ / "edited").string() + "'");
