@@ -46,4 +46,13 @@ class SparseMatrix {
 // Differentiable in x (gradient A^T g); A is constant.
 Tensor spmm(const SparseMatrixPtr& A, const Tensor& x);
 
+// The Chebyshev basis of ChebConv in one pass: x [V, C] or [B, V, C] (A: [V, V]) -> [V, K, C] or [B, V, K, C] with
+// T_0 = x, T_1 = A x, T_k = 2 A T_{k-1} - T_{k-2}, channels innermost, so ChebConv's K products are one GEMM over
+// K C columns. Each hop sums a row's entries in storage order, as spmm does (deterministic for any thread count).
+// Differentiable (twice) in x: the gradient is chebyshev_adjoint(A^T, g).
+Tensor chebyshev_basis(const SparseMatrixPtr& A, const Tensor& x, int64_t K);
+// sum_k T_k(M) g_k for g [V, K, C] or [B, V, K, C] (M: [V, V]) -> [V, C] or [B, V, C], by Clenshaw's recurrence
+// b_k = g_k + 2 M b_{k+1} - b_{k+2}: the transpose of chebyshev_basis(M^T, ., K). Differentiable (twice) in g.
+Tensor chebyshev_adjoint(const SparseMatrixPtr& M, const Tensor& g);
+
 }  // namespace hf

@@ -1,4 +1,4 @@
-// ChebConv: the Chebyshev recurrence with one sparse product per hop (spec §2.1).
+// ChebConv: the fused Chebyshev basis (one pass over the recurrence) and one GEMM over its K terms (spec §2.1).
 #include "models/mesh_vae/cheb_conv.h"
 
 #include <sstream>
@@ -7,8 +7,9 @@
 #include "framework/core/error.h"
 #include "framework/nn/init.h"
 #include "framework/nn/module_list.h"
-#include "framework/ops/arith.h"
+#include "framework/ops/concat.h"
 #include "framework/ops/matmul.h"
+#include "framework/ops/shape.h"
 
 namespace hf::mesh_vae {
 
@@ -34,19 +35,12 @@ Tensor ChebConv::forward(const Tensor& x) const {
   HF_CHECK((x.dim() == 2 || x.dim() == 3) && x.size(-1) == in_channels && x.size(-2) == laplacian->rows(),
            describe(), ": input ", x.describe(), " must be [V, ", in_channels, "] or [B, V, ", in_channels,
            "] with V = ", laplacian->rows());
-  Tensor t_prev = x;
-  Tensor y = linear(x, weights[0]);
-  if (K > 1) {
-    Tensor t_cur = spmm(laplacian, x);
-    y = y + linear(t_cur, weights[1]);
-    for (int64_t k = 2; k < K; ++k) {
-      Tensor t_next = 2.0 * spmm(laplacian, t_cur) - t_prev;
-      y = y + linear(t_next, weights[static_cast<size_t>(k)]);
-      t_prev = t_cur;
-      t_cur = t_next;
-    }
-  }
-  return y + bias;
+  if (K == 1) return linear(x, weights[0], bias);
+  // All K terms in one pass (channels innermost), then one product with the K weights side by side [out, K in].
+  const Tensor t = chebyshev_basis(laplacian, x, K);  // [(B,) V, K, in]
+  Shape flat = x.shape();
+  flat.back() = K * in_channels;
+  return linear(reshape(t, flat), concat(weights, 1), bias);
 }
 
 std::string ChebConv::describe() const {

@@ -125,6 +125,54 @@ TEST(Sparse, SpmmDeterministicAcrossThreads) {
   EXPECT_EQ(two, again);
 }
 
+// T_k(A) x by the dense recurrence, stacked as [B, V, K, C].
+Tensor dense_chebyshev(const SparseMatrixPtr& A, const Tensor& x, int64_t K) {
+  const Tensor d = A->to_dense(DType::f64);
+  std::vector<Tensor> t{x, matmul(d, x)};
+  for (int64_t k = 2; k < K; ++k) t.push_back(matmul(d, t[k - 1]) * 2.0 - t[k - 2]);
+  t.resize(static_cast<size_t>(K));
+  return stack(t, -2);
+}
+
+TEST(Sparse, ChebyshevBasisMatchesRecurrence) {
+  SparseMatrixPtr A = random_matrix(9, 9, 3, 21);
+  const Tensor x = test::uniform64({2, 9, 3}, 22, -1, 1, false);
+  for (int64_t K : {1, 2, 5}) {
+    const Tensor t = chebyshev_basis(A, x, K);
+    EXPECT_EQ(t.shape(), (Shape{2, 9, K, 3}));
+    expect_near_vectors(t.to_double_vector(), dense_chebyshev(A, x, K).to_double_vector(), 1e-12);
+    // The adjoint is the transpose: <basis(A, x), g> = <x, adjoint(A^T, g)>.
+    const Tensor g = test::uniform64({2, 9, K, 3}, 23, -1, 1, false);
+    EXPECT_NEAR(sum(t * g).item(), sum(x * chebyshev_adjoint(A->transpose(), g)).item(), 1e-12);
+  }
+  const Tensor x2 = test::uniform64({9, 3}, 24, -1, 1, false);  // unbatched
+  expect_near_vectors(chebyshev_basis(A, x2, 4).to_double_vector(), dense_chebyshev(A, x2, 4).to_double_vector(),
+                      1e-12);
+  EXPECT_EQ(chebyshev_adjoint(A, test::uniform64({9, 4, 3}, 25)).shape(), (Shape{9, 3}));
+}
+
+TEST(Sparse, ChebyshevGradients) {
+  SparseMatrixPtr A = random_matrix(5, 5, 2, 26);
+  // Linear in their inputs, so a product with the input gives nonzero second derivatives.
+  test::expect_gradients("chebyshev_basis", [A](const Tensors& t) {
+    return Tensors{chebyshev_basis(A, t[0], 4) * unsqueeze(t[0], -2)};
+  }, {test::uniform64({2, 5, 2}, 27)});
+  test::expect_gradients("chebyshev_adjoint", [A](const Tensors& t) {
+    return Tensors{chebyshev_adjoint(A, t[0]) * select(t[0], -2, 1)};
+  }, {test::uniform64({5, 3, 2}, 28)});
+}
+
+TEST(Sparse, ChebyshevDeterministicAcrossThreads) {
+  SparseMatrixPtr A = random_matrix(700, 700, 6, 29);
+  for (int64_t batch : {1, 3}) {  // hop by hop over rows, and one batch element a thread
+    const Tensor x = to_dtype(test::uniform64({batch, 700, 16}, 30, -1, 1, false), DType::f32);
+    const Tensor g = to_dtype(test::uniform64({batch, 700, 6, 16}, 31, -1, 1, false), DType::f32);
+    test::expect_same_for_1_and_4_threads([&] {
+      return std::make_pair(chebyshev_basis(A, x, 6).to_vector<float>(), chebyshev_adjoint(A, g).to_vector<float>());
+    });
+  }
+}
+
 TEST(Sparse, Errors) {
   expect_error([] { SparseMatrix::from_triplets(3, 4, {0, 3}, {0, 0}, {1, 1}); }, {"from_triplets", "(3, 0)", "3x4"});
   expect_error([] { SparseMatrix::from_triplets(3, 4, {0}, {-1}, {1}); }, {"from_triplets", "(0, -1)"});
@@ -137,6 +185,11 @@ TEST(Sparse, Errors) {
   expect_error([&] { spmm(A, Tensor::scalar(1.0)); }, {"spmm", "float32[]"});
   expect_error([&] { spmm(A, Tensor::zeros({4}, DType::i64)); }, {"spmm", "int64"});
   expect_error([&] { spmm(nullptr, Tensor::zeros({4})); }, {"spmm"});
+  SparseMatrixPtr S = random_matrix(4, 4, 2, 32);
+  expect_error([&] { chebyshev_basis(A, Tensor::zeros({4, 2}), 3); }, {"chebyshev_basis", "square", "3 x 4"});
+  expect_error([&] { chebyshev_basis(S, Tensor::zeros({5, 2}), 3); }, {"chebyshev_basis", "float32[5,2]", "V = 4"});
+  expect_error([&] { chebyshev_basis(S, Tensor::zeros({4, 2}), 0); }, {"chebyshev_basis", "K", ">= 1"});
+  expect_error([&] { chebyshev_adjoint(S, Tensor::zeros({4, 2})); }, {"chebyshev_adjoint", "[V, K, C]", "V = 4"});
 }
 
 }  // namespace
