@@ -7,6 +7,8 @@
 //   HEADFORGE_THREADS=2 build/headforge-bench --benchmark_filter=ComaStep --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+
 #include <memory>
 
 #include "bench/coma_synthetic_head.h"
@@ -64,6 +66,12 @@ class Coma : public Module {
   std::shared_ptr<ChebConv> out_;
 };
 
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 void ComaStep(benchmark::State& st) {
   static const bench::SyntheticHead head = bench::synthetic_head();
   Generator gen(0);
@@ -75,6 +83,7 @@ void ComaStep(benchmark::State& st) {
   Tensor base = Tensor::empty({1, v, 3});
   std::copy(head.positions.begin(), head.positions.end(), base.data<float>());
   const Tensor data = (base + Tensor::randn({kBatch, v, 3}, gen) * 0.01).contiguous_copy();
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : st) {
     const Tensor loss = losses::l1_loss(model.forward(data), data);
     opt.zero_grad();
@@ -82,6 +91,8 @@ void ComaStep(benchmark::State& st) {
     opt.step();
     benchmark::DoNotOptimize(loss.item());
   }
+  // CPU seconds of all threads a step (user + system): steadier than real time on a loaded machine.
+  st.counters["process_cpu_ms"] = (process_cpu_seconds() - cpu0) * 1e3 / static_cast<double>(st.iterations());
   for (size_t l = 0; l < head.laplacians.size(); ++l) {
     st.counters["V" + std::to_string(l)] = static_cast<double>(head.num_vertices[l]);
     st.counters["nnzL" + std::to_string(l)] = static_cast<double>(head.laplacians[l]->nnz());

@@ -1,7 +1,9 @@
 #include "framework/ops/sparse.h"
 
 #include <algorithm>
+#include <vector>
 
+#include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 #include "framework/autograd/node.h"
@@ -110,31 +112,56 @@ struct Rows {
 };
 
 // dst[i, :] = scale * sum_j A_ij src[j, :] + add[i, :] - sub[i, :] for rows [r0, r1) (add / sub may be null); each
-// row sums its entries in storage order.
-template <typename T>
-void chebyshev_hop(const Csr<T>& m, int64_t r0, int64_t r1, T scale, Rows<T> src, Rows<T> add, Rows<T> sub, T* dst,
-                   int64_t dst_stride, int64_t c) {
+// row sums its entries in storage order. W > 0: the channel count is W (the sums stay in registers); W = 0: c.
+template <typename T, int64_t W>
+void chebyshev_hop_rows(const Csr<T>& m, int64_t r0, int64_t r1, T scale, Rows<T> src, Rows<T> add, Rows<T> sub,
+                        T* dst, int64_t dst_stride, int64_t c) {
   const int64_t* rowptr = m.outerIndexPtr();
   const int64_t* colidx = m.innerIndexPtr();
   const T* vals = m.valuePtr();
-  for (int64_t i = r0; i < r1; ++i) {
-    T* o = dst + i * dst_stride;
-    for (int64_t t = 0; t < c; ++t) o[t] = T(0);
-    for (int64_t k = rowptr[i]; k < rowptr[i + 1]; ++k) {
-      const T a = vals[k];
-      const T* xr = src.row(colidx[k]);
-      for (int64_t t = 0; t < c; ++t) o[t] += a * xr[t];
+  if constexpr (W > 0) {
+    using Vec = Eigen::Array<T, W, 1>;  // fixed width: Eigen keeps the sums in vector registers
+    using In = Eigen::Map<const Vec, Eigen::Unaligned>;
+    for (int64_t i = r0; i < r1; ++i) {
+      Vec acc = Vec::Zero();
+      for (int64_t k = rowptr[i]; k < rowptr[i + 1]; ++k) acc += vals[k] * In(src.row(colidx[k]));
+      acc *= scale;
+      if (add.p != nullptr) acc += In(add.row(i));
+      if (sub.p != nullptr) acc -= In(sub.row(i));
+      Eigen::Map<Vec, Eigen::Unaligned>(dst + i * dst_stride) = acc;
     }
-    if (scale != T(1))
-      for (int64_t t = 0; t < c; ++t) o[t] *= scale;
-    if (add.p != nullptr) {
-      const T* ar = add.row(i);
-      for (int64_t t = 0; t < c; ++t) o[t] += ar[t];
+  } else {
+    std::vector<T> acc(static_cast<size_t>(c));
+    for (int64_t i = r0; i < r1; ++i) {
+      std::fill(acc.begin(), acc.end(), T(0));
+      for (int64_t k = rowptr[i]; k < rowptr[i + 1]; ++k) {
+        const T a = vals[k];
+        const T* xr = src.row(colidx[k]);
+        for (int64_t t = 0; t < c; ++t) acc[static_cast<size_t>(t)] += a * xr[t];
+      }
+      T* o = dst + i * dst_stride;
+      const T* ar = add.p != nullptr ? add.row(i) : nullptr;
+      const T* sr = sub.p != nullptr ? sub.row(i) : nullptr;
+      for (int64_t t = 0; t < c; ++t) {
+        T v = acc[static_cast<size_t>(t)] * scale;
+        if (ar != nullptr) v += ar[t];
+        if (sr != nullptr) v -= sr[t];
+        o[t] = v;
+      }
     }
-    if (sub.p != nullptr) {
-      const T* sr = sub.row(i);
-      for (int64_t t = 0; t < c; ++t) o[t] -= sr[t];
-    }
+  }
+}
+
+template <typename T>
+void chebyshev_hop(const Csr<T>& m, int64_t r0, int64_t r1, T scale, Rows<T> src, Rows<T> add, Rows<T> sub, T* dst,
+                   int64_t dst_stride, int64_t c) {
+  switch (c) {  // the widths of COMA's and the part VAE's layers
+    case 3: return chebyshev_hop_rows<T, 3>(m, r0, r1, scale, src, add, sub, dst, dst_stride, c);
+    case 8: return chebyshev_hop_rows<T, 8>(m, r0, r1, scale, src, add, sub, dst, dst_stride, c);
+    case 16: return chebyshev_hop_rows<T, 16>(m, r0, r1, scale, src, add, sub, dst, dst_stride, c);
+    case 32: return chebyshev_hop_rows<T, 32>(m, r0, r1, scale, src, add, sub, dst, dst_stride, c);
+    case 64: return chebyshev_hop_rows<T, 64>(m, r0, r1, scale, src, add, sub, dst, dst_stride, c);
+    default: return chebyshev_hop_rows<T, 0>(m, r0, r1, scale, src, add, sub, dst, dst_stride, c);
   }
 }
 
