@@ -51,7 +51,8 @@ Tensor batched_matmul(const Tensor& a_in, const Tensor& b_in) {
   Shape out_shape = batch;
   out_shape.push_back(n);
   out_shape.push_back(m);
-  Tensor out = Tensor::zeros(out_shape, a.dtype());
+  // Every block below overwrites its rows, so only an empty inner dimension needs zeros.
+  Tensor out = k == 0 ? Tensor::zeros(out_shape, a.dtype()) : Tensor::empty(out_shape, a.dtype());
   const int64_t nbatch = shape_numel(batch);
   Shape sa = broadcast_strides(ba, Shape(a.strides().begin(), a.strides().end() - 2), batch);
   Shape sb = broadcast_strides(bb, Shape(b.strides().begin(), b.strides().end() - 2), batch);
