@@ -3,7 +3,11 @@
 # threads (OpenBLAS's own pool as it comes, then OPENBLAS_NUM_THREADS=1, as ../shared/bench/torch_ref/README.md asks)
 # then headforge-bench's ComaStep with 2 threads, all under /usr/bin/time -v for the peak RSS, `uptime` before each.
 # Usage (from the repository root, after building headforge-bench): ROUNDS=3 experiments/coma_bench.sh > /tmp/coma.log
+# PASSIVE=1 runs both sides with OMP_WAIT_POLICY=passive (libgomp's waiting threads sleep instead of spinning: both
+# use libgomp, and on a machine loaded past its cores the spinning costs either side more than the step's work).
 set -euo pipefail
+if [ "${PASSIVE:-0}" = 1 ]; then export OMP_WAIT_POLICY=passive; fi
+echo "OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-unset}"
 ROOT=$(pwd)
 ROUNDS=${ROUNDS:-3}
 REF=$ROOT/../shared/bench/torch_ref

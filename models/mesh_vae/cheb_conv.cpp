@@ -1,17 +1,97 @@
-// ChebConv: the fused Chebyshev basis (one pass over the recurrence) and one GEMM over its K terms (spec §2.1).
+// ChebConv: the fused Chebyshev basis (one pass over the recurrence), then the K products (spec §2.1).
 #include "models/mesh_vae/cheb_conv.h"
 
+#include <algorithm>
 #include <sstream>
 #include <utility>
 
+#include <Eigen/Core>
+
 #include "framework/core/error.h"
+#include "framework/core/threads.h"
 #include "framework/nn/init.h"
 #include "framework/nn/module_list.h"
+#include "framework/autograd/grad_mode.h"
+#include "framework/autograd/node.h"
+#include "framework/ops/arith.h"
 #include "framework/ops/concat.h"
 #include "framework/ops/matmul.h"
+#include "framework/ops/reduce.h"
 #include "framework/ops/shape.h"
 
 namespace hf::mesh_vae {
+
+namespace {
+
+template <typename T>
+using RowMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+template <typename T>
+using ColMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>;
+
+// sum_k T_k W_k^T for the basis t [(B,) V, K, in] and W_k [out, in]. The forward computes, in one parallel pass, the
+// bits that the unfused layer got from K calls of linear() and K - 1 additions (matmul's blocks of 128 rows of one
+// batch element, the same Eigen products, summed in k order), so checkpoints generate the meshes they always did;
+// the backward is two GEMMs over all K terms, written with differentiable ops (second derivatives).
+Tensor sum_of_terms(const Tensor& t, const std::vector<Tensor>& w) {
+  const int64_t K = static_cast<int64_t>(w.size()), in = t.size(-1), out = w[0].size(0);
+  const int64_t batch = t.dim() == 4 ? t.size(0) : 1, n = t.size(-3);
+  Shape out_shape = t.shape();
+  out_shape.pop_back();
+  out_shape.back() = out;
+  HF_CHECK(t.is_contiguous(), "ChebConv: the Chebyshev basis must be contiguous, got ", t.describe());
+  Tensor y = Tensor::empty(out_shape, t.dtype());
+  dispatch_float(t.dtype(), "ChebConv", [&]<typename T>() {
+    std::vector<Tensor> wc;
+    for (const Tensor& wk : w) wc.push_back(wk.is_contiguous() ? wk : wk.contiguous_copy());
+    const T* tp = t.data<T>();
+    T* yp = y.data<T>();
+    constexpr int64_t kRows = 128;  // framework/ops/matmul.cpp's blocks
+    const int64_t blocks = (n + kRows - 1) / kRows;
+    parallel_for(batch * blocks, [&](int64_t u) {
+      const int64_t b = u / blocks, r0 = (u % blocks) * kRows, rows = std::min(n, r0 + kRows) - r0;
+      Eigen::Map<RowMat<T>> o(yp + (b * n + r0) * out, rows, out);
+      std::vector<T> buffer(static_cast<size_t>(rows * out));
+      Eigen::Map<RowMat<T>> term(buffer.data(), rows, out);
+      for (int64_t k = 0; k < K; ++k) {
+        Eigen::Map<const RowMat<T>, 0, Eigen::OuterStride<>> a(tp + (b * n + r0) * K * in + k * in, rows, in,
+                                                                 Eigen::OuterStride<>(K * in));
+        Eigen::Map<RowMat<T>>& dst = k == 0 ? o : term;
+        const T* wk = wc[static_cast<size_t>(k)].data<T>();  // W_k^T [in, out]: element (i, j) at j * in + i
+        if (in == 1 || out == 1)  // the map matmul picks for these strides
+          dst.noalias() = a * Eigen::Map<const RowMat<T>, 0, Eigen::OuterStride<>>(wk, in, out, Eigen::OuterStride<>(1));
+        else
+          dst.noalias() = a * Eigen::Map<const ColMat<T>, 0, Eigen::OuterStride<>>(wk, in, out, Eigen::OuterStride<>(in));
+        if (k > 0) o += term;
+      }
+    }, batch * n * out * in * K >= (1 << 16));
+  });
+  Tensors inputs{t};
+  inputs.insert(inputs.end(), w.begin(), w.end());
+  return record("chebyshev_terms", inputs, y, inputs, [K](const BackwardContext& c) {
+    const Tensor ts = c.saved(0);
+    Tensors w_k;
+    for (int64_t k = 0; k < K; ++k) w_k.push_back(c.saved(static_cast<size_t>(1 + k)));
+    const int64_t in = w_k[0].size(1);
+    Tensors grads(static_cast<size_t>(1 + K));
+    Shape flat = ts.shape();
+    flat.pop_back();
+    flat.back() = K * in;  // [(B,) V, K in]
+    if (c.needs_input_grad(0)) grads[0] = reshape(matmul(c.grad(), concat(w_k, 1)), ts.shape());
+    bool any_w = false;
+    for (int64_t k = 0; k < K; ++k) any_w = any_w || c.needs_input_grad(static_cast<size_t>(1 + k));
+    if (any_w) {
+      // [(B,) K in, V] @ [(B,) V, out], summed over the batch: [K in, out]; W_k's gradient is its rows, transposed.
+      Tensor gw = matmul(transpose(reshape(ts, flat), -1, -2), c.grad());
+      if (gw.dim() == 3) gw = sum(gw, {0});
+      for (int64_t k = 0; k < K; ++k)
+        if (c.needs_input_grad(static_cast<size_t>(1 + k)))
+          grads[static_cast<size_t>(1 + k)] = transpose(slice(gw, 0, k * in, (k + 1) * in), 0, 1);
+    }
+    return grads;
+  });
+}
+
+}  // namespace
 
 ChebConv::ChebConv(SparseMatrixPtr L, int64_t in, int64_t out, int64_t k, Generator& gen, DType dtype)
     : in_channels(in), out_channels(out), K(k), laplacian(std::move(L)) {
@@ -36,11 +116,7 @@ Tensor ChebConv::forward(const Tensor& x) const {
            describe(), ": input ", x.describe(), " must be [V, ", in_channels, "] or [B, V, ", in_channels,
            "] with V = ", laplacian->rows());
   if (K == 1) return linear(x, weights[0], bias);
-  // All K terms in one pass (channels innermost), then one product with the K weights side by side [out, K in].
-  const Tensor t = chebyshev_basis(laplacian, x, K);  // [(B,) V, K, in]
-  Shape flat = x.shape();
-  flat.back() = K * in_channels;
-  return linear(reshape(t, flat), concat(weights, 1), bias);
+  return sum_of_terms(chebyshev_basis(laplacian, x, K), weights) + bias;
 }
 
 std::string ChebConv::describe() const {
