@@ -105,6 +105,29 @@ TEST(ChebConv, GradientsAndSecondGradients) {
       inputs);
 }
 
+TEST(ChebConv, ForwardKeepsTheUnfusedBits) {
+  // The fused layer must give checkpoints the outputs they always had (GeometryOldCheckpoint compares meshes bit for
+  // bit): the unfused recurrence, one spmm and one linear a hop, float32, batched and not, widths 1, 3 and 16.
+  for (const auto& [in, out] : std::vector<std::pair<int64_t, int64_t>>{{3, 16}, {16, 3}, {1, 4}, {4, 1}}) {
+    Generator g(12, 1);
+    ChebConv conv(small_laplacian(15, 13), in, out, 6, g);
+    Generator b(13, 1);
+    init::uniform_(conv.bias, b, -1, 1);
+    const Tensor x = to_dtype(test::uniform64({3, 195, in}, 14, -1, 1, false), DType::f32);
+    for (const Tensor& xi : {x, select(x, 0, 1)}) {
+      Tensor t_prev = xi, t_cur = spmm(conv.laplacian, xi);
+      Tensor y = linear(xi, conv.weights[0]) + linear(t_cur, conv.weights[1]);
+      for (size_t k = 2; k < 6; ++k) {
+        Tensor t_next = 2.0 * spmm(conv.laplacian, t_cur) - t_prev;
+        y = y + linear(t_next, conv.weights[k]);
+        t_prev = t_cur;
+        t_cur = t_next;
+      }
+      EXPECT_EQ(conv(xi).to_vector<float>(), (y + conv.bias).to_vector<float>()) << in << " -> " << out;
+    }
+  }
+}
+
 TEST(ChebConv, RejectsBadShapes) {
   Generator g(1, 1);
   test::expect_error([&] { ChebConv bad(small_laplacian(3, 3), 2, 2, 0, g); }, {"K", ">= 1"});
