@@ -165,7 +165,7 @@ void chebyshev_hop(const Csr<T>& m, int64_t r0, int64_t r1, T scale, Rows<T> src
   }
 }
 
-// Runs hops(r0, r1, b) for every batch element b: hop by hop over blocks of rows of all batch elements when the
+// Runs every hop of every batch element: hop by hop over blocks of rows of all batch elements when the
 // batch is smaller than the pool, else one batch element a thread with all its hops (no barrier between hops).
 // hops(r0, r1, b, h) does hop h of batch element b on rows [r0, r1); the rows of a hop only read the previous hops.
 template <typename Hop>
@@ -186,7 +186,7 @@ void run_hops(int64_t batch, int64_t n, int64_t num_hops, int64_t work, Hop&& ho
     });
 }
 
-// The batch, vertex and channel counts of a [V, ...] or [B, V, ...] operand whose trailing `tail` axes are per vertex.
+// The batch and vertex counts of a [V, ...] or [B, V, ...] operand whose trailing `tail` axes are per vertex.
 struct BatchedShape {
   int64_t batch, vertices;
 };
@@ -219,7 +219,6 @@ Tensor spmm(const SparseMatrixPtr& A, const Tensor& x) {
   SparseMatrixPtr At = A->transpose();
   return record("spmm", {x}, y, {}, [At](const BackwardContext& c) { return Tensors{spmm(At, c.grad())}; });
 }
-
 
 Tensor chebyshev_basis(const SparseMatrixPtr& A, const Tensor& x, int64_t K) {
   HF_CHECK(A != nullptr, "chebyshev_basis: null sparse matrix");
