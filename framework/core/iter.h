@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "framework/core/shape.h"
 #include "framework/core/threads.h"
@@ -19,10 +20,15 @@ template <size_t N, typename Body>
 void for_each_run(const Shape& shape, const std::array<Shape, N>& strides, Body&& body, bool parallel = true) {
   const int64_t total = shape_numel(shape);
   if (total == 0) return;
+  // Walk the dimensions in the memory order of operand 0 (the output), so a channels-last output is written in
+  // unit-stride runs instead of runs along W with stride C; every element is still visited once.
+  std::vector<size_t> order(shape.size());
+  for (size_t d = 0; d < order.size(); ++d) order[d] = d;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return strides[0][a] > strides[0][b]; });
   // Coalesce dimensions that are contiguous with their inner neighbour for every operand; drop size-1 dims.
   Shape dims;
   std::array<Shape, N> st;
-  for (size_t d = 0; d < shape.size(); ++d) {
+  for (size_t d : order) {
     if (shape[d] == 1) continue;
     bool merge = !dims.empty();
     for (size_t k = 0; k < N && merge; ++k) merge = st[k].back() == strides[k][d] * shape[d];

@@ -111,8 +111,18 @@ Tensor map3(const Tensor& x, const Tensor& y, const Tensor& z, const Shape& shap
   Shape sb = broadcast_strides(y.shape(), y.strides(), shape);
   Shape sc = broadcast_strides(z.shape(), z.strides(), shape);
   for_each_run<4>(shape, {out.strides(), sa, sb, sc}, [&](const Offsets<4>& off, int64_t n, const Offsets<4>& s) {
-    for (int64_t i = 0; i < n; ++i)
-      o[off[0] + i * s[0]] = f(a[off[1] + i * s[1]], b[off[2] + i * s[2]], c[off[3] + i * s[3]]);
+    T* po = o + off[0];
+    const T* pa = a + off[1];
+    const T* pb = b + off[2];
+    const Z* pc = c + off[3];
+    if (s[0] == 1 && s[1] == 1 && s[2] == 1 && s[3] == 1) {
+      for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i], pb[i], pc[i]);
+    } else if (s[0] == 1 && s[1] == 1 && s[2] == 1 && s[3] == 0) {
+      const Z vc = *pc;
+      for (int64_t i = 0; i < n; ++i) po[i] = f(pa[i], pb[i], vc);
+    } else {
+      for (int64_t i = 0; i < n; ++i) po[i * s[0]] = f(pa[i * s[1]], pb[i * s[2]], pc[i * s[3]]);
+    }
   });
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "framework/autograd/node.h"
 #include "framework/core/threads.h"
@@ -71,11 +72,81 @@ void sum_rows(const T* in, T* out, int64_t K, int64_t R) {
   }
 }
 
+// A dense x whose memory (outermost first, size-1 dimensions left out) runs through the kept dimensions A, then
+// the reduced ones R, then kept ones K again (K > 1), the kept ones in their logical order: a channels-last
+// [N, C, H, W] summed over H, W (A = N, K = C) or over N, H, W (A = 1, K = C). Such a sum reads x in place as an
+// [A, R, K] block instead of transposing it into a copy first.
+struct ColumnBlock {
+  int64_t A = 1, R = 1, K = 1;
+};
+
+std::optional<ColumnBlock> column_block(const Tensor& x, const std::vector<int64_t>& axes) {
+  std::vector<int64_t> dims;
+  for (int64_t d = 0; d < x.dim(); ++d)
+    if (x.shape()[d] != 1) dims.push_back(d);
+  std::stable_sort(dims.begin(), dims.end(), [&](int64_t a, int64_t b) { return x.strides()[a] > x.strides()[b]; });
+  int64_t expect = 1;
+  for (size_t i = dims.size(); i-- > 0;) {
+    if (x.strides()[dims[i]] != expect) return std::nullopt;
+    expect *= x.shape()[dims[i]];
+  }
+  auto reduced = [&](int64_t d) { return std::find(axes.begin(), axes.end(), d) != axes.end(); };
+  ColumnBlock b;
+  int stage = 0;  // 0: outer kept, 1: reduced, 2: inner kept
+  int64_t last_kept = -1;
+  for (int64_t d : dims) {
+    const bool r = reduced(d);
+    if (r && stage == 2) return std::nullopt;
+    if (r) stage = 1;
+    if (!r && stage == 1) stage = 2;
+    if (!r) {
+      if (d < last_kept) return std::nullopt;
+      last_kept = d;
+    }
+    (stage == 0 ? b.A : stage == 1 ? b.R : b.K) *= x.shape()[d];
+  }
+  if (stage != 2 || b.K < 2) return std::nullopt;
+  return b;
+}
+
+// out[a, k] = sum over r of in[a, r, k], in blocks of rows summed in order in double, so the result does not
+// depend on how the work is split across threads.
+template <typename T>
+void sum_columns(const T* in, T* out, const ColumnBlock& b) {
+  constexpr int64_t kRows = 256;
+  const int64_t nb = (b.R + kRows - 1) / kRows;
+  std::vector<double> partial(static_cast<size_t>(b.A * nb * b.K));
+  parallel_for(b.A * nb, [&](int64_t u) {
+    const int64_t a = u / nb, r0 = (u % nb) * kRows, r1 = std::min(b.R, r0 + kRows);
+    double* acc = partial.data() + u * b.K;
+    for (int64_t r = r0; r < r1; ++r) {
+      const T* row = in + (a * b.R + r) * b.K;
+      for (int64_t k = 0; k < b.K; ++k) acc[k] += row[k];
+    }
+  }, b.A * b.R * b.K >= (1 << 15));
+  for (int64_t a = 0; a < b.A; ++a)
+    for (int64_t k = 0; k < b.K; ++k) {
+      double s = 0;
+      for (int64_t i = 0; i < nb; ++i) s += partial[(a * nb + i) * b.K + k];
+      out[a * b.K + k] = static_cast<T>(s);
+    }
+}
+
 }  // namespace
 
 Tensor sum(const Tensor& x, const std::vector<int64_t>& axes_in, bool keepdim) {
   std::vector<int64_t> axes = normalize_axes(axes_in, x.dim(), "sum");
   Shape out_shape = reduced_shape(x.shape(), axes, keepdim);
+  Shape in_shape = x.shape();
+  Shape keep_shape = reduced_shape(in_shape, axes, true);
+  auto backward = [in_shape, keep_shape](const BackwardContext& c) {
+    return Tensors{expand(reshape(c.grad(), keep_shape), in_shape)};
+  };
+  if (const std::optional<ColumnBlock> cb = column_block(x, axes)) {
+    Tensor y = Tensor::empty(out_shape, x.dtype());
+    dispatch_float(x.dtype(), "sum", [&]<typename T>() { sum_columns<T>(kernels::base_ptr<T>(x), y.data<T>(), *cb); });
+    return record("sum", {x}, y, {}, backward);
+  }
   // Reduced axes last, then one contiguous [K, R] block.
   std::vector<int64_t> perm;
   for (int64_t i = 0; i < x.dim(); ++i)
@@ -96,11 +167,7 @@ Tensor sum(const Tensor& x, const std::vector<int64_t>& axes_in, bool keepdim) {
     }
     sum_rows<T>(block.data<T>(), y.data<T>(), K, R);
   });
-  Shape in_shape = x.shape();
-  Shape keep_shape = reduced_shape(in_shape, axes, true);
-  return record("sum", {x}, y, {}, [in_shape, keep_shape](const BackwardContext& c) {
-    return Tensors{expand(reshape(c.grad(), keep_shape), in_shape)};
-  });
+  return record("sum", {x}, y, {}, backward);
 }
 
 Tensor sum(const Tensor& x) { return sum(x, {}, false); }

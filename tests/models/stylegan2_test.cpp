@@ -11,6 +11,7 @@
 #include "framework/ops/ops.h"
 #include "losses/path_length.h"
 #include "losses/r1.h"
+#include "models/stylegan2/bias_act.h"
 #include "models/stylegan2/discriminator.h"
 #include "models/stylegan2/minibatch_std.h"
 #include "models/stylegan2/modulated_conv.h"
@@ -88,6 +89,18 @@ TEST(ModulatedConv, DemodulationKeepsUnitVariance) {
   EXPECT_GT(var(raw, {}).item(), 5.0);
 }
 
+// First and second gradients of the demodulated convolution with noise (the fused x * d + noise) in float64, with
+// respect to the input, weight, styles and noise.
+TEST(ModulatedConv, GradientsWithNoise) {
+  const Tensor x = test::uniform64({2, 2, 4, 4}, 41);
+  const Tensor w = test::uniform64({3, 2, 3, 3}, 42);
+  const Tensor s = test::uniform64({2, 2}, 43, 0.5, 1.5);
+  const Tensor n = test::uniform64({2, 1, 4, 4}, 44);
+  test::expect_gradients("modulated_conv2d with noise", [](const Tensors& in) {
+    return Tensors{modulated_conv2d(in[0], in[1], in[2], in[3], true, Tensor(), 1, 1)};
+  }, {x, w, s, n});
+}
+
 TEST(ModulatedConv, DemodulationCoefficientsMatchTheModulatedWeight) {
   const Tensor w = test::uniform64({3, 2, 3, 3}, 5, -1, 1, false);
   const Tensor s = test::uniform64({2, 2}, 6, 0.5, 1.5, false);
@@ -102,6 +115,35 @@ TEST(ModulatedConv, DemodulationCoefficientsMatchTheModulatedWeight) {
         }
       EXPECT_NEAR(d.data<double>()[n * 3 + o], 1.0 / std::sqrt(acc + 1e-8), 1e-12);
     }
+}
+
+// The fused bias_act gives exactly what add, leaky_relu and the gain's product give one after the other, for a
+// row-major and a channels-last input (whose layout it keeps).
+TEST(BiasAct, MatchesTheComposition) {
+  Generator gen(9, 1);
+  const Tensor nhwc = Tensor::randn({2, 5, 4, 3}, gen);
+  const Tensor b = Tensor::randn({3}, gen);
+  for (const Tensor& x : {contiguous(permute(nhwc, {0, 3, 1, 2})), permute(nhwc, {0, 3, 1, 2})}) {
+    const Tensor want = leaky_relu(x + reshape(b, {1, 3, 1, 1}), 0.2) * (std::sqrt(2.0) * 0.5);
+    const Tensor got = bias_act(x, b, Activation::lrelu, 0.5);
+    EXPECT_EQ(got.strides(), x.strides());
+    EXPECT_EQ(got.to_double_vector(), want.to_double_vector());
+    EXPECT_EQ(bias_act(x, b, Activation::linear, 2.0).to_double_vector(),
+              ((x + reshape(b, {1, 3, 1, 1})) * 2.0).to_double_vector());
+  }
+}
+
+// First and second gradients in float64 (the R1 penalty differentiates D's bias_act twice), inputs away from the
+// kink at x + b = 0.
+TEST(BiasAct, Gradients) {
+  const Tensor x = test::away_from_zero64({2, 3, 2, 2}, 31, 0.2);
+  const Tensor b = test::uniform64({3}, 32, -0.1, 0.1);
+  for (Activation act : {Activation::lrelu, Activation::linear})
+    test::expect_gradients(act == Activation::lrelu ? "bias_act lrelu" : "bias_act linear",
+                           [act](const Tensors& in) { return Tensors{bias_act(in[0], in[1], act, 0.7)}; }, {x, b});
+  test::expect_gradients("bias_act without bias",
+                         [](const Tensors& in) { return Tensors{bias_act(in[0], Tensor(), Activation::lrelu)}; },
+                         {test::away_from_zero64({3, 4}, 33, 0.1)});
 }
 
 TEST(MinibatchStd, MatchesHandComputation) {

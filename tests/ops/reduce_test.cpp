@@ -67,6 +67,22 @@ TEST(ReduceSum, Gradients) {
   EXPECT_EQ(vals(g.grad()), vals(mul(g.detach(), 2.0)));
 }
 
+// A channels-last [N, C, H, W] (a permuted NHWC block) summed over H, W and over N, H, W reads the memory in
+// place (column sums); the values and gradients are those of the row-major copy.
+TEST(ReduceSum, ChannelsLastColumns) {
+  const Tensor nhwc = test::uniform64({2, 5, 6, 3}, 3, -1, 1, false);
+  const Tensor x = permute(nhwc, {0, 3, 1, 2});
+  const Tensor rm = contiguous(x);
+  for (const std::vector<int64_t>& axes : {std::vector<int64_t>{2, 3}, {0, 2, 3}, {0, 2}, {3}}) {
+    const std::vector<double> got = vals(sum(x, axes, true)), want = vals(sum(rm, axes, true));
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-12) << i;
+  }
+  test::expect_gradients("sum channels-last over N, H, W",
+                         [](const Tensors& in) { return Tensors{sum(permute(in[0], {0, 3, 1, 2}), {0, 2, 3})}; },
+                         {test::uniform64({2, 3, 2, 4}, 4)});
+}
+
 TEST(ReduceSum, Errors) {
   Tensor x = iota64({2, 3});
   expect_error([&] { sum(x, {2}); }, {"sum", "axis 2"});
