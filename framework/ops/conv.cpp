@@ -169,8 +169,8 @@ Tensor conv2d_inference(const Tensor& x, const Tensor& weight, const Tensor& bia
   const Shape ys = check_conv(op, x.shape(), x.describe(), weight.shape(), weight.describe(), g);
   if (bias.defined()) check_bias(op, ys[1], x.dtype(), shape_str(ys), bias);
   if (act.kind == ConvActivation::Kind::prelu)
-    HF_CHECK(act.slopes.defined() && act.slopes.dim() == 1 && (act.slopes.size(0) == 1 || act.slopes.size(0) == ys[1]) &&
-                 act.slopes.dtype() == x.dtype(),
+    HF_CHECK(act.slopes.defined() && act.slopes.dim() == 1 &&
+                 (act.slopes.size(0) == 1 || act.slopes.size(0) == ys[1]) && act.slopes.dtype() == x.dtype(),
              op, ": prelu slopes must be [1] or [", ys[1], "] of the input's dtype, got ",
              act.slopes.defined() ? act.slopes.describe() : std::string("none"));
   return active_kernels(x.dtype()).forward_inference(x, weight, bias, act, g);

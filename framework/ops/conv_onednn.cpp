@@ -303,16 +303,21 @@ std::shared_ptr<const Entry> make_entry(Kind kind, const Geo& geo) {
   return e;
 }
 
-std::shared_ptr<const Entry> entry(Kind kind, const Geo& geo) {
-  const auto key = geo.key(kind);
+// The cached primitive of `key`, made by make() on a miss (outside the lock: creation is slow and idempotent).
+template <typename Make>
+std::shared_ptr<const Entry> cached(const std::vector<int64_t>& key, Make&& make) {
   {
     std::lock_guard<std::mutex> lock(cache_mutex);
     auto it = cache().find(key);
     if (it != cache().end()) return it->second;
   }
-  auto e = make_entry(kind, geo);  // outside the lock: creation is slow and idempotent
+  std::shared_ptr<const Entry> e = make();
   std::lock_guard<std::mutex> lock(cache_mutex);
   return cache().emplace(key, std::move(e)).first->second;
+}
+
+std::shared_ptr<const Entry> entry(Kind kind, const Geo& geo) {
+  return cached(geo.key(kind), [&] { return make_entry(kind, geo); });
 }
 
 // --- few input channels (the RGB stem): im2col tiles + Eigen GEMM on channels-last data --------------------
@@ -366,27 +371,17 @@ RowMat weight_matrix(const Tensor& w, const Geo& geo) {
   return m;
 }
 
-// The inference primitive: the bias, and the activation as a post-op (leaky ReLU as oneDNN's relu with a negative
-// slope, PReLU as its prelu), in the convolution's own pass over the output instead of passes and temporaries after.
-std::shared_ptr<const Entry> inference_entry(const Geo& geo, bool bias, const ConvActivation& act) {
-  std::vector<int64_t> key = geo.key(kFwdInference);
-  const float slope = static_cast<float>(act.negative_slope);
-  int32_t slope_bits = 0;
-  std::memcpy(&slope_bits, &slope, sizeof slope);
-  const int prelu_mask = act.kind == ConvActivation::Kind::prelu && act.slopes.numel() > 1 ? 1 << 1 : 0;
-  key.insert(key.end(), {bias ? 1 : 0, static_cast<int64_t>(act.kind), slope_bits, prelu_mask});
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex);
-    auto it = cache().find(key);
-    if (it != cache().end()) return it->second;
-  }
+std::shared_ptr<const Entry> make_inference_entry(const Geo& geo, bool bias, const ConvActivation& act, float slope,
+                                                  int prelu_mask) {
   const memory::desc src(geo.src(), dt::f32, tag::nhwc), dst(geo.dst(), dt::f32, tag::nhwc),
       wei(geo.wei(), dt::f32, tag::any), bia(memory::dims{geo.co}, dt::f32, tag::a);
   dnnl::primitive_attr attr = user_scratchpad();
   if (act.kind != ConvActivation::Kind::none) {
     dnnl::post_ops po;
-    if (act.kind == ConvActivation::Kind::leaky_relu) po.append_eltwise(1.0f, dnnl::algorithm::eltwise_relu, slope, 0.0f);
-    else po.append_prelu(prelu_mask);
+    if (act.kind == ConvActivation::Kind::leaky_relu)
+      po.append_eltwise(1.0f, dnnl::algorithm::eltwise_relu, slope, 0.0f);
+    else
+      po.append_prelu(prelu_mask);
     attr.set_post_ops(po);
   }
   auto e = std::make_shared<Entry>();
@@ -399,8 +394,19 @@ std::shared_ptr<const Entry> inference_entry(const Geo& geo, bool bias, const Co
   e->prim = dnnl::convolution_forward(e->fwd_pd);
   e->wei_desc = e->fwd_pd.weights_desc();
   e->scratch = e->fwd_pd.scratchpad_desc();
-  std::lock_guard<std::mutex> lock(cache_mutex);
-  return cache().emplace(key, std::move(e)).first->second;
+  return e;
+}
+
+// The inference primitive: the bias, and the activation as a post-op (leaky ReLU as oneDNN's relu with a negative
+// slope, PReLU as its prelu), in the convolution's own pass over the output instead of passes and temporaries after.
+std::shared_ptr<const Entry> inference_entry(const Geo& geo, bool bias, const ConvActivation& act) {
+  std::vector<int64_t> key = geo.key(kFwdInference);
+  const float slope = static_cast<float>(act.negative_slope);
+  int32_t slope_bits = 0;
+  std::memcpy(&slope_bits, &slope, sizeof slope);
+  const int prelu_mask = act.kind == ConvActivation::Kind::prelu && act.slopes.numel() > 1 ? 1 << 1 : 0;
+  key.insert(key.end(), {bias ? 1 : 0, static_cast<int64_t>(act.kind), slope_bits, prelu_mask});
+  return cached(key, [&] { return make_inference_entry(geo, bias, act, slope, prelu_mask); });
 }
 
 // A dense channels-last view of activation t: t itself or a (oneDNN-reordered) copy held in keep.
@@ -514,26 +520,27 @@ void check_f32(const char* op, const Tensor& a, const Tensor& b) {
 
 const ConvKernels& reference() { return conv_reference_kernels(); }
 
+// Runs forward primitive e on x and w into a fresh channels-last output; `args` holds any bias or post-op operand.
+Tensor execute_forward(const Entry& e, const Tensor& x, const Tensor& w, const Geo& geo,
+                       std::unordered_map<int, memory> args) {
+  Tensor xk;
+  args.emplace(DNNL_ARG_SRC, nhwc_memory(x, xk));
+  std::shared_ptr<char> wh;
+  args.emplace(DNNL_ARG_WEIGHTS, weight_as(w, geo, e.wei_desc, wh));
+  Tensor y = empty_nhwc({geo.n, geo.co, geo.ho, geo.wo});
+  args.emplace(DNNL_ARG_DST, memory(memory::desc(geo.dst(), dt::f32, tag::nhwc), cpu_engine(), y.data<float>()));
+  args.emplace(DNNL_ARG_SCRATCHPAD, scratchpad(e.scratch));
+  e.prim.execute(cpu_stream(), args);
+  cpu_stream().wait();
+  return y;
+}
+
 Tensor forward(const Tensor& x, const Tensor& w, const Conv2dGeometry& g) {
   if (x.dtype() == DType::f64 && w.dtype() == DType::f64) return reference().forward(x, w, g);
   check_f32("conv2d", x, w);
   const Geo geo = make_geo("conv2d", x.shape(), w.shape(), g);
   if (small_cin(geo)) return guarded("conv2d", geo, [&] { return small_forward(x, w, geo); });
-  return guarded("conv2d", geo, [&] {
-    auto e = entry(kFwd, geo);
-    Tensor xk;
-    memory src = nhwc_memory(x, xk);
-    std::shared_ptr<char> wh;
-    memory wei = weight_as(w, geo, e->wei_desc, wh);
-    Tensor y = empty_nhwc({geo.n, geo.co, geo.ho, geo.wo});
-    memory dst(memory::desc(geo.dst(), dt::f32, tag::nhwc), cpu_engine(), y.data<float>());
-    e->prim.execute(cpu_stream(), {{DNNL_ARG_SRC, src},
-                                   {DNNL_ARG_WEIGHTS, wei},
-                                   {DNNL_ARG_DST, dst},
-                                   {DNNL_ARG_SCRATCHPAD, scratchpad(e->scratch)}});
-    cpu_stream().wait();
-    return y;
-  });
+  return guarded("conv2d", geo, [&] { return execute_forward(*entry(kFwd, geo), x, w, geo, {}); });
 }
 
 // A float32 [n] tensor as dense memory of `dims` (a copy in keep when it is not dense).
@@ -555,25 +562,13 @@ Tensor forward_inference(const Tensor& x, const Tensor& w, const Tensor& bias, c
                       (act.slopes.size(0) == 1 || act.slopes.size(0) == geo.co)),
            "conv2d: prelu slopes ", act.slopes.describe(), " should be float32 [1] or [", geo.co, "]");
   return guarded("conv2d", geo, [&] {
-    auto e = inference_entry(geo, bias.defined(), act);
-    Tensor xk;
-    memory src = nhwc_memory(x, xk);
-    std::shared_ptr<char> wh;
-    memory wei = weight_as(w, geo, e->wei_desc, wh);
-    Tensor y = empty_nhwc({geo.n, geo.co, geo.ho, geo.wo});
-    memory dst(memory::desc(geo.dst(), dt::f32, tag::nhwc), cpu_engine(), y.data<float>());
-    std::unordered_map<int, memory> args{{DNNL_ARG_SRC, src},
-                                         {DNNL_ARG_WEIGHTS, wei},
-                                         {DNNL_ARG_DST, dst},
-                                         {DNNL_ARG_SCRATCHPAD, scratchpad(e->scratch)}};
+    std::unordered_map<int, memory> args;
     Tensor bk, sk;
     if (bias.defined()) args.emplace(DNNL_ARG_BIAS, vector_memory(bias, {geo.co}, bk));
     if (prelu)
       args.emplace(DNNL_ARG_ATTR_MULTIPLE_POST_OP(0) | DNNL_ARG_WEIGHTS,
                    vector_memory(act.slopes, {1, act.slopes.size(0), 1, 1}, sk));
-    e->prim.execute(cpu_stream(), args);
-    cpu_stream().wait();
-    return y;
+    return execute_forward(*inference_entry(geo, bias.defined(), act), x, w, geo, std::move(args));
   });
 }
 
