@@ -258,6 +258,7 @@ struct Entry {
   dnnl::primitive prim;
   memory::desc wei_desc;  // the weights (or weight-gradient) layout the primitive uses
   memory::desc scratch;
+  bool activation_fused = true;  // inference: false when the activation runs after the primitive
 };
 
 std::mutex cache_mutex;
@@ -375,22 +376,27 @@ std::shared_ptr<const Entry> make_inference_entry(const Geo& geo, bool bias, con
                                                   int prelu_mask) {
   const memory::desc src(geo.src(), dt::f32, tag::nhwc), dst(geo.dst(), dt::f32, tag::nhwc),
       wei(geo.wei(), dt::f32, tag::any), bia(memory::dims{geo.co}, dt::f32, tag::a);
-  dnnl::primitive_attr attr = user_scratchpad();
-  if (act.kind != ConvActivation::Kind::none) {
-    dnnl::post_ops po;
-    if (act.kind == ConvActivation::Kind::leaky_relu)
-      po.append_eltwise(1.0f, dnnl::algorithm::eltwise_relu, slope, 0.0f);
-    else
-      po.append_prelu(prelu_mask);
-    attr.set_post_ops(po);
-  }
   auto e = std::make_shared<Entry>();
   using Desc = dnnl::convolution_forward::desc;
   const Desc d = bias ? Desc(dnnl::prop_kind::forward_inference, dnnl::algorithm::convolution_direct, src, wei, bia,
                              dst, geo.strides(), geo.dilates(), geo.pad(), geo.pad())
                       : Desc(dnnl::prop_kind::forward_inference, dnnl::algorithm::convolution_direct, src, wei, dst,
                              geo.strides(), geo.dilates(), geo.pad(), geo.pad());
-  e->fwd_pd = dnnl::convolution_forward::primitive_desc(d, attr, cpu_engine());
+  if (act.kind != ConvActivation::Kind::none) {
+    dnnl::primitive_attr attr = user_scratchpad();
+    dnnl::post_ops po;
+    if (act.kind == ConvActivation::Kind::leaky_relu)
+      po.append_eltwise(1.0f, dnnl::algorithm::eltwise_relu, slope, 0.0f);
+    else
+      po.append_prelu(prelu_mask);
+    attr.set_post_ops(po);
+    e->fwd_pd = dnnl::convolution_forward::primitive_desc(d, attr, cpu_engine());
+    // oneDNN 2.6's jit kernels take the eltwise post-op but not PReLU on AVX2: the reference kernel it falls back
+    // to ran SRVGGNetCompact 50x slower, so then the activation runs after a fast primitive instead.
+    e->activation_fused = std::strncmp(e->fwd_pd.impl_info_str(), "ref", 3) != 0;
+  }
+  if (!e->activation_fused || act.kind == ConvActivation::Kind::none)
+    e->fwd_pd = dnnl::convolution_forward::primitive_desc(d, user_scratchpad(), cpu_engine());
   e->prim = dnnl::convolution_forward(e->fwd_pd);
   e->wei_desc = e->fwd_pd.weights_desc();
   e->scratch = e->fwd_pd.scratchpad_desc();
@@ -565,10 +571,12 @@ Tensor forward_inference(const Tensor& x, const Tensor& w, const Tensor& bias, c
     std::unordered_map<int, memory> args;
     Tensor bk, sk;
     if (bias.defined()) args.emplace(DNNL_ARG_BIAS, vector_memory(bias, {geo.co}, bk));
+    const auto e = inference_entry(geo, bias.defined(), act);
+    if (!e->activation_fused) return conv_epilogue(execute_forward(*e, x, w, geo, std::move(args)), Tensor(), act);
     if (prelu)
       args.emplace(DNNL_ARG_ATTR_MULTIPLE_POST_OP(0) | DNNL_ARG_WEIGHTS,
                    vector_memory(act.slopes, {1, act.slopes.size(0), 1, 1}, sk));
-    return execute_forward(*inference_entry(geo, bias.defined(), act), x, w, geo, std::move(args));
+    return execute_forward(*e, x, w, geo, std::move(args));
   });
 }
 
