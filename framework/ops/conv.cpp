@@ -6,7 +6,6 @@
 
 #include "framework/autograd/grad_mode.h"
 #include "framework/autograd/node.h"
-#include "framework/ops/activation.h"
 #include "framework/ops/arith.h"
 #include "framework/ops/shape.h"
 
@@ -186,10 +185,7 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const C
 Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g,
               const ConvActivation& act) {
   if (!GradMode::enabled()) return conv2d_inference(x, weight, bias, act, g);
-  const Tensor y = conv2d(x, weight, bias, g);
-  if (act.kind == ConvActivation::Kind::leaky_relu) return leaky_relu(y, act.negative_slope);
-  if (act.kind == ConvActivation::Kind::prelu) return prelu(y, act.slopes);
-  return y;
+  return conv_epilogue(conv2d(x, weight, bias, g), Tensor(), act);  // the recorded ops, the bias already added
 }
 
 Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bias, const Conv2dGeometry& g,
